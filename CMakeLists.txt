@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.25)
+project(focusdvr VERSION 0.1.0 LANGUAGES C CXX)
+
+# Parts a machine may not need. The headless render and bench tools need only C++ (and CUDA when
+# FOCUSDVR_CUDA is on): switch the rest off on a bare GPU box.
+option(FOCUSDVR_CUDA     "Build the CUDA backend (needs nvcc)" ON)
+option(FOCUSDVR_DICOM    "DICOM series loading through GDCM" ON)
+option(FOCUSDVR_NIFTI    "NIfTI loading and export through niftilib" ON)
+option(FOCUSDVR_KIOSK    "The kiosk program (EGL/GLES display, HUD)" ON)
+option(FOCUSDVR_WINDOW   "The kiosk's GLFW window backend" ON)
+option(FOCUSDVR_KMS      "The kiosk's DRM/KMS backend" ON)
+option(FOCUSDVR_INPUT    "Hardware input drivers (hidapi, libevdev, libgpiod, libusb)" ON)
+option(FOCUSDVR_STUDY    "Reader study mode and analyser (SQLite, Boost.Math)" ON)
+option(FOCUSDVR_TESTS    "GoogleTest suites" ON)
+option(FOCUSDVR_SANITIZE "Build with ASan and UBSan" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+if(FOCUSDVR_CUDA)
+  include(CheckLanguage)
+  check_language(CUDA)
+  if(CMAKE_CUDA_COMPILER)
+    if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
+      # sm_90: the H100/H200 device machines; sm_87: Jetson Orin.
+      set(CMAKE_CUDA_ARCHITECTURES 90 87)
+    endif()
+    enable_language(CUDA)
+    set(CMAKE_CUDA_STANDARD 17)
+    find_package(CUDAToolkit REQUIRED)
+  else()
+    message(WARNING "FOCUSDVR_CUDA is on but no CUDA compiler was found: building the CPU backend only")
+    set(FOCUSDVR_CUDA OFF)
+  endif()
+endif()
+
+if(FOCUSDVR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(FocusdvrDeps)
+
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>)
+
+add_subdirectory(kernels)
+add_subdirectory(platform)
+if(FOCUSDVR_INPUT)
+  add_subdirectory(input)
+endif()
+add_subdirectory(app)
+
+if(FOCUSDVR_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

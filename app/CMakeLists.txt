@@ -1,0 +1,7 @@
+add_subdirectory(scene)
+add_subdirectory(cli)
+foreach(part bench kiosk study)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

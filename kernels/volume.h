@@ -1,0 +1,44 @@
+// A scalar volume on a (possibly sheared) grid in patient space. Host-side; the backends upload it.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "common.h"
+
+namespace fdvr {
+
+// Patient coordinates are DICOM LPS millimetres (x to the patient's left, y to posterior, z to head).
+// NIfTI's RAS is converted on load and back on export, so every loader and tool agrees.
+struct Volume {
+  Int3 dims;                 // voxels along i, j, k; i varies fastest in `voxels`
+  Affine index_to_patient;   // voxel centre (i, j, k) -> patient mm; columns are spacing * direction
+  std::vector<float> voxels; // values in `units`; NaN/Inf are replaced at load (see sanitize_voxels)
+  std::string units = "HU";  // "HU" (Hounsfield units) or "raw" (no physical mapping known)
+  std::string source;        // file, folder or phantom name, for messages and --describe-volume
+
+  std::size_t voxel_count() const {
+    return static_cast<std::size_t>(dims.x) * static_cast<std::size_t>(dims.y) * static_cast<std::size_t>(dims.z);
+  }
+  std::size_t index(int i, int j, int k) const {
+    return (static_cast<std::size_t>(k) * static_cast<std::size_t>(dims.y) + static_cast<std::size_t>(j)) *
+               static_cast<std::size_t>(dims.x) + static_cast<std::size_t>(i);
+  }
+  float at(int i, int j, int k) const { return voxels[index(i, j, k)]; }
+  Vec3 spacing() const {
+    return {length(index_to_patient.A.column(0)), length(index_to_patient.A.column(1)),
+            length(index_to_patient.A.column(2))};
+  }
+};
+
+// Replaces NaN and +-Inf voxels (by the lowest finite value, i.e. "air") and returns how many there were.
+std::size_t sanitize_voxels(Volume& v);
+
+// Smallest and largest finite voxel values.
+void value_range(const Volume& v, float& lo, float& hi);
+
+// Inverse of an affine map; returns false when it is singular.
+bool invert(const Affine& a, Affine& inverse);
+
+}  // namespace fdvr

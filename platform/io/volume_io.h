@@ -1,0 +1,36 @@
+// Volume loading and export: NIfTI-1 files through niftilib, DICOM series folders through GDCM.
+// Every failure throws fdvr::InputError naming the file and the problem.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "kernels/volume.h"
+
+namespace fdvr {
+
+struct LoadOptions {
+  std::string series_uid;  // DICOM: which series of a folder; empty = the folder must hold exactly one
+  // How stored values become the volume's values:
+  //  "auto": DICOM RescaleSlope/Intercept -> HU; NIfTI scl_slope/scl_inter -> units "raw" (NIfTI has
+  //          no intensity unit, so HU is never guessed);
+  //  "hu":   like auto, but the caller asserts the result is HU (units set to "HU");
+  //  "linear": value = raw_slope * stored + raw_intercept, ignoring the file's own rescale; units from `units`.
+  std::string mapping = "auto";
+  double raw_slope = 1.0;
+  double raw_intercept = 0.0;
+  std::string units = "raw";
+  std::size_t max_bytes = std::size_t(8) << 30;  // refuse volumes whose float copy would exceed this
+};
+
+// Loads a .nii / .nii.gz file or a folder of DICOM slices.
+Volume load_volume(const std::string& path, const LoadOptions& options = {});
+
+// Writes exactly what the renderer samples (values, grid, geometry) as NIfTI-1 (.nii or .nii.gz),
+// float32, RAS sform/qform.
+void export_nifti(const Volume& volume, const std::string& path);
+
+// JSON description: dims, spacing, origin, direction cosines, value range, units, source.
+std::string describe_volume_json(const Volume& volume);
+
+}  // namespace fdvr

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package focusdvr needs to build, test and run.
+# The CUDA toolkit is not a Debian package: it is used when nvcc is found.
+set -euo pipefail
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; fi
+export DEBIAN_FRONTEND=noninteractive
+packages=(
+  # build
+  build-essential cmake ninja-build pkg-config git
+  # renderer, loaders, tools
+  libnifti-dev zlib1g-dev libgdcm-dev libgdcm-tools libtomlplusplus-dev libcli11-dev libspdlog-dev libfmt-dev
+  libpng-dev nlohmann-json3-dev libtbb-dev
+  # tests and peers
+  libgtest-dev libgmock-dev dcm2niix
+  # kiosk display and HUD
+  libegl-dev libgles-dev libglfw3-dev libdrm-dev libgbm-dev libimgui-dev libsystemd-dev
+  libegl-mesa0 libgl1-mesa-dri libgles2 xvfb xauth
+  # hardware input
+  libhidapi-dev libevdev-dev libusb-1.0-0-dev libgpiod-dev
+  # study mode
+  libsqlite3-dev libboost-math-dev gnuplot-nox
+)
+if [ -z "${FOCUSDVR_SKIP_APT_UPDATE:-}" ]; then $SUDO apt-get update -qq; fi
+$SUDO apt-get install -y -qq --no-install-recommends "${packages[@]}"
