@@ -1,0 +1,296 @@
+// DICOM series folders through GDCM: gdcm::Scanner reads the few tags needed to sort files into series and
+// check them (cheap, no pixel data), then gdcm::ImageReader decodes each slice of the chosen series.
+// Slice order and geometry come from ImagePositionPatient / ImageOrientationPatient only, never from file
+// names or InstanceNumber; the stack is then made an even grid by dicom_resample.
+#include "platform/error.h"
+#include "platform/io/loaders.h"
+
+#if FOCUSDVR_HAVE_DICOM
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <spdlog/spdlog.h>
+
+#include <gdcmImage.h>
+#include <gdcmImageReader.h>
+#include <gdcmScanner.h>
+#include <gdcmTag.h>
+
+#include "platform/io/dicom_resample.h"
+#include "platform/io/value_mapping.h"
+
+namespace fdvr {
+namespace {
+
+const gdcm::Tag kSeriesUid(0x0020, 0x000e);
+const gdcm::Tag kModality(0x0008, 0x0060);
+const gdcm::Tag kRows(0x0028, 0x0010);
+const gdcm::Tag kCols(0x0028, 0x0011);
+const gdcm::Tag kPixelSpacing(0x0028, 0x0030);
+const gdcm::Tag kPosition(0x0020, 0x0032);
+const gdcm::Tag kOrientation(0x0020, 0x0037);
+const gdcm::Tag kSlope(0x0028, 0x1053);
+const gdcm::Tag kIntercept(0x0028, 0x1052);
+const gdcm::Tag kThickness(0x0018, 0x0050);
+
+std::string trimmed(const char* s) {
+  std::string t = s ? s : "";
+  while (!t.empty() && (t.back() == ' ' || t.back() == '\0')) t.pop_back();
+  while (!t.empty() && t.front() == ' ') t.erase(t.begin());
+  return t;
+}
+
+// A decimal-string (DS) value with backslash-separated parts; empty when missing or not numbers.
+std::vector<double> numbers(const char* s) {
+  std::vector<double> out;
+  std::string text = trimmed(s);
+  std::stringstream ss(text);
+  std::string part;
+  while (std::getline(ss, part, '\\')) {
+    char* end = nullptr;
+    double x = std::strtod(part.c_str(), &end);
+    if (end == part.c_str() || !std::isfinite(x)) return {};
+    out.push_back(x);
+  }
+  return out;
+}
+
+std::string name_of(const std::string& file) { return std::filesystem::path(file).filename().string(); }
+
+std::string join_names(const std::vector<std::string>& files, std::size_t max_listed = 8) {
+  std::string out;
+  for (std::size_t i = 0; i < files.size() && i < max_listed; ++i) out += (i ? ", " : "") + name_of(files[i]);
+  if (files.size() > max_listed) out += ", ... (" + std::to_string(files.size()) + " in all)";
+  return out;
+}
+
+// The per-file facts the scanner found; a file is an image slice only when all of them are present.
+struct SliceHeader {
+  std::string file, uid, modality;
+  int rows = 0, cols = 0;
+  std::vector<double> spacing, position, orientation;
+  double slope = 1.0, intercept = 0.0, thickness = 0.0;
+};
+
+bool read_header(const gdcm::Scanner& sc, const std::string& f, SliceHeader& h) {
+  const char* file = f.c_str();
+  h.file = f;
+  h.uid = trimmed(sc.GetValue(file, kSeriesUid));
+  h.modality = trimmed(sc.GetValue(file, kModality));
+  h.rows = std::atoi(trimmed(sc.GetValue(file, kRows)).c_str());
+  h.cols = std::atoi(trimmed(sc.GetValue(file, kCols)).c_str());
+  h.spacing = numbers(sc.GetValue(file, kPixelSpacing));
+  h.position = numbers(sc.GetValue(file, kPosition));
+  h.orientation = numbers(sc.GetValue(file, kOrientation));
+  auto slope = numbers(sc.GetValue(file, kSlope)), intercept = numbers(sc.GetValue(file, kIntercept));
+  auto thickness = numbers(sc.GetValue(file, kThickness));
+  if (!slope.empty()) h.slope = slope[0];
+  if (!intercept.empty()) h.intercept = intercept[0];
+  if (!thickness.empty()) h.thickness = thickness[0];
+  return !h.uid.empty() && h.rows > 0 && h.cols > 0 && h.spacing.size() == 2 && h.position.size() == 3 &&
+         h.orientation.size() == 6;
+}
+
+std::string fmt_values(const std::vector<double>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "\\" : "") + std::to_string(v[i]);
+  return s;
+}
+
+bool close(const std::vector<double>& a, const std::vector<double>& b, double tol) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::fabs(a[i] - b[i]) > tol) return false;
+  return true;
+}
+
+// Every slice must share the first one's raster and orientation, or the stack is not one volume.
+void check_consistent(const std::vector<SliceHeader>& series, const std::string& folder) {
+  const SliceHeader& first = series.front();
+  for (const SliceHeader& h : series) {
+    auto differs = [&](const std::string& what, const std::string& a, const std::string& b) {
+      throw InputError(folder + ": slice " + name_of(h.file) + " has " + what + " " + b + " but " +
+                       name_of(first.file) + " has " + a + "; a series must share one raster and orientation");
+    };
+    if (h.rows != first.rows || h.cols != first.cols)
+      differs("size (columns x rows)", std::to_string(first.cols) + "x" + std::to_string(first.rows),
+              std::to_string(h.cols) + "x" + std::to_string(h.rows));
+    if (!close(h.spacing, first.spacing, 1e-4 * std::max(1.0, first.spacing[0])))
+      differs("PixelSpacing", fmt_values(first.spacing), fmt_values(h.spacing));
+    if (!close(h.orientation, first.orientation, 1e-4))
+      differs("ImageOrientationPatient", fmt_values(first.orientation), fmt_values(h.orientation));
+  }
+}
+
+template <typename T>
+void to_float(const char* buffer, std::size_t n, double slope, double intercept, std::vector<float>& out) {
+  out.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    T x;
+    std::memcpy(&x, buffer + i * sizeof(T), sizeof(T));
+    out[i] = static_cast<float>(slope * static_cast<double>(x) + intercept);
+  }
+}
+
+// Decodes one slice (any transfer syntax GDCM supports) and maps it to volume values.
+std::vector<float> read_pixels(const SliceHeader& h, const ValueMapping& m) {
+  gdcm::ImageReader reader;
+  reader.SetFileName(h.file.c_str());
+  if (!reader.Read()) throw InputError(h.file + ": GDCM cannot decode the image (corrupt or unsupported encoding)");
+  const gdcm::Image& image = reader.GetImage();
+  const unsigned int* dims = image.GetDimensions();
+  if (image.GetNumberOfDimensions() == 3 && dims[2] > 1)
+    throw InputError(h.file + ": multi-frame images are not supported (" + std::to_string(dims[2]) + " frames)");
+  if (int(dims[0]) != h.cols || int(dims[1]) != h.rows)
+    throw InputError(h.file + ": pixel data is " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) +
+                     " but the header says " + std::to_string(h.cols) + "x" + std::to_string(h.rows));
+  const gdcm::PixelFormat& pf = image.GetPixelFormat();
+  if (pf.GetSamplesPerPixel() != 1)
+    throw InputError(h.file + ": colour images are not supported (" + std::to_string(pf.GetSamplesPerPixel()) +
+                     " samples per pixel)");
+  std::size_t n = static_cast<std::size_t>(h.cols) * h.rows;
+  std::vector<char> buffer(image.GetBufferLength());
+  if (!image.GetBuffer(buffer.data())) throw InputError(h.file + ": cannot decode the pixel data");
+  auto need = [&](std::size_t bytes) {
+    if (buffer.size() < n * bytes)
+      throw InputError(h.file + ": pixel data is shorter than " + std::to_string(h.cols) + "x" +
+                       std::to_string(h.rows) + " pixels (truncated file?)");
+  };
+  std::vector<float> out;
+  switch (pf.GetScalarType()) {
+    case gdcm::PixelFormat::UINT8: need(1); to_float<std::uint8_t>(buffer.data(), n, m.slope, m.intercept, out); break;
+    case gdcm::PixelFormat::INT8: need(1); to_float<std::int8_t>(buffer.data(), n, m.slope, m.intercept, out); break;
+    case gdcm::PixelFormat::UINT12:
+    case gdcm::PixelFormat::UINT16: need(2); to_float<std::uint16_t>(buffer.data(), n, m.slope, m.intercept, out); break;
+    case gdcm::PixelFormat::INT12:
+    case gdcm::PixelFormat::INT16: need(2); to_float<std::int16_t>(buffer.data(), n, m.slope, m.intercept, out); break;
+    case gdcm::PixelFormat::UINT32: need(4); to_float<std::uint32_t>(buffer.data(), n, m.slope, m.intercept, out); break;
+    case gdcm::PixelFormat::INT32: need(4); to_float<std::int32_t>(buffer.data(), n, m.slope, m.intercept, out); break;
+    case gdcm::PixelFormat::FLOAT32: need(4); to_float<float>(buffer.data(), n, m.slope, m.intercept, out); break;
+    case gdcm::PixelFormat::FLOAT64: need(8); to_float<double>(buffer.data(), n, m.slope, m.intercept, out); break;
+    default:
+      throw InputError(h.file + ": unsupported pixel format " + std::string(pf.GetScalarTypeAsString()));
+  }
+  return out;
+}
+
+std::vector<std::string> regular_files(const std::string& folder) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) throw InputError(folder + ": no such folder");
+  std::vector<std::string> files;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec))
+    if (it->is_regular_file(ec)) files.push_back(it->path().string());
+  if (ec) throw InputError(folder + ": cannot list the folder (" + ec.message() + ")");
+  std::sort(files.begin(), files.end());  // only for stable messages; order never decides geometry
+  return files;
+}
+
+}  // namespace
+
+Volume load_dicom_series(const std::string& folder, const LoadOptions& options) {
+  std::vector<std::string> files = regular_files(folder);
+  if (files.empty()) throw InputError(folder + ": empty folder (no DICOM slices)");
+
+  gdcm::Scanner scanner;
+  for (const auto& tag : {kSeriesUid, kModality, kRows, kCols, kPixelSpacing, kPosition, kOrientation, kSlope,
+                          kIntercept, kThickness})
+    scanner.AddTag(tag);
+  if (!scanner.Scan(files)) throw InputError(folder + ": GDCM could not scan the folder");
+
+  std::map<std::string, std::vector<SliceHeader>> series;
+  std::vector<std::string> not_dicom, not_slices;
+  for (const auto& f : files) {
+    SliceHeader h;
+    if (!scanner.IsKey(f.c_str())) not_dicom.push_back(f);
+    else if (!read_header(scanner, f, h)) not_slices.push_back(f);
+    else series[h.uid].push_back(std::move(h));
+  }
+  if (!not_dicom.empty())
+    spdlog::warn("{}: ignoring {} file(s) that are not DICOM: {}", folder, not_dicom.size(), join_names(not_dicom));
+  if (!not_slices.empty())
+    spdlog::warn("{}: ignoring {} DICOM file(s) without image-slice geometry (SeriesInstanceUID, Rows, Columns, "
+                 "PixelSpacing, ImagePositionPatient, ImageOrientationPatient): {}",
+                 folder, not_slices.size(), join_names(not_slices));
+  if (series.empty())
+    throw InputError(folder + ": no DICOM image slices among its " + std::to_string(files.size()) + " file(s)");
+
+  auto list_series = [&] {
+    std::string s;
+    for (const auto& [uid, slices] : series) s += "\n  " + uid + " (" + std::to_string(slices.size()) + " slices)";
+    return s;
+  };
+  const std::vector<SliceHeader>* chosen = nullptr;
+  if (!options.series_uid.empty()) {
+    auto it = series.find(options.series_uid);
+    if (it == series.end())
+      throw InputError(folder + ": no series " + options.series_uid + "; the folder holds:" + list_series());
+    chosen = &it->second;
+  } else if (series.size() > 1) {
+    throw InputError(folder + ": " + std::to_string(series.size()) +
+                     " series in one folder; choose one by its SeriesInstanceUID:" + list_series());
+  } else {
+    chosen = &series.begin()->second;
+  }
+  const std::vector<SliceHeader>& slices = *chosen;
+  check_consistent(slices, folder);
+
+  const SliceHeader& first = slices.front();
+  DicomStack stack;
+  stack.source = folder;
+  stack.cols = first.cols;
+  stack.rows = first.rows;
+  stack.row_spacing = first.spacing[0];
+  stack.col_spacing = first.spacing[1];
+  stack.slice_thickness = first.thickness;
+  auto unit3 = [&](std::size_t at) {
+    Point3d d{first.orientation[at], first.orientation[at + 1], first.orientation[at + 2]};
+    double l = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (!(l > 0.5)) throw InputError(folder + ": invalid ImageOrientationPatient " + fmt_values(first.orientation));
+    return Point3d{d[0] / l, d[1] / l, d[2] / l};
+  };
+  stack.row_dir = unit3(0);
+  stack.col_dir = unit3(3);
+  double cosine = stack.row_dir[0] * stack.col_dir[0] + stack.row_dir[1] * stack.col_dir[1] +
+                  stack.row_dir[2] * stack.col_dir[2];
+  if (std::fabs(cosine) > 1e-3)
+    throw InputError(folder + ": ImageOrientationPatient " + fmt_values(first.orientation) +
+                     " has non-perpendicular row and column directions");
+  if (!(stack.row_spacing > 0 && stack.col_spacing > 0))
+    throw InputError(folder + ": invalid PixelSpacing " + fmt_values(first.spacing));
+  // The slices alone must fit before any pixel is decoded (resampling checks its own grid again).
+  check_grid_size(first.cols, first.rows, static_cast<long long>(slices.size()), options.max_bytes, folder);
+
+  const bool is_ct = first.modality.empty() || first.modality == "CT";
+  std::string units;
+  for (const SliceHeader& h : slices) {
+    ValueMapping m = resolve_mapping(options, h.slope, h.intercept, is_ct, folder);
+    units = m.units;
+    DicomSlice s;
+    s.file = name_of(h.file);
+    s.position = {h.position[0], h.position[1], h.position[2]};
+    s.values = read_pixels(h, m);
+    stack.slices.push_back(std::move(s));
+  }
+  Volume v = stack_to_volume(stack, options.max_bytes);
+  v.units = units;
+  sanitize_and_report(v);
+  return v;
+}
+
+}  // namespace fdvr
+
+#else
+
+namespace fdvr {
+Volume load_dicom_series(const std::string& folder, const LoadOptions&) {
+  throw InputError(folder + ": focusdvr was built without DICOM support (FOCUSDVR_DICOM=OFF)");
+}
+}  // namespace fdvr
+
+#endif
