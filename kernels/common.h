@@ -69,6 +69,7 @@ struct Affine {
 
 struct Int3 {
   int x = 0, y = 0, z = 0;
+  FDVR_HD int operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
 };
 
 }  // namespace fdvr

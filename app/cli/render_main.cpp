@@ -1,0 +1,124 @@
+// focusdvr-render: renders one image of a scene (or the built-in phantom) on the CPU or the GPU.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "app/scene/scene.h"
+#include "app/scene/scene_build.h"
+#include "kernels/renderer.h"
+#include "platform/error.h"
+#include "platform/image/image_io.h"
+#include "platform/io/volume_io.h"
+
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw fdvr::InputError(path + ": cannot open the scene file");
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"focusdvr-render: render one image of a CT scene with depth of field, TFBB and FBCC"};
+  std::string scene_path, volume_path, preset, out, backend = "cpu", describe, json_out;
+  std::vector<std::string> export_args, overrides;
+  bool json = false;
+  int frames = 0;
+  app.add_option("scene", scene_path, "scene file (TOML); default: the built-in CT-angiography phantom");
+  app.add_option("--volume", volume_path, "volume to render instead of the scene's (NIfTI file or DICOM folder)");
+  app.add_option("--preset", preset, "transfer-function preset instead of the scene's (ct-angiography, bone, soft-tissue)");
+  app.add_option("--out", out, "output image (.png or .pfm)");
+  app.add_option("--set", overrides, "override a scene key: dotted.key=value (repeatable)");
+  app.add_option("--backend", backend, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));
+  app.add_option("--frames", frames, "progressive frames to average (overrides quality.frames)")->check(CLI::Range(1, 65536));
+  app.add_flag("--json", json, "print the settings used and the render time as JSON");
+  app.add_option("--describe-volume", describe, "print the loaded volume (dims, spacing, geometry, values) as JSON");
+  app.add_option("--export-volume", export_args, "PATH OUT.nii[.gz]: write exactly what the renderer samples")->expected(2);
+  CLI11_PARSE(app, argc, argv);
+
+  if (!describe.empty()) {
+    fdvr::Scene s = fdvr::default_scene();
+    s.volume.source = describe;
+    std::cout << fdvr::describe_volume_json(fdvr::load_scene_volume(s)) << "\n";
+    return 0;
+  }
+  if (!export_args.empty()) {
+    fdvr::Scene s = fdvr::default_scene();
+    s.volume.source = export_args[0];
+    fdvr::export_nifti(fdvr::load_scene_volume(s), export_args[1]);
+    return 0;
+  }
+  if (out.empty()) throw fdvr::InputError("--out IMAGE.png is required");
+
+  std::string text = scene_path.empty() ? std::string() : read_text(scene_path);
+  if (!volume_path.empty()) overrides.insert(overrides.begin(), "volume.source=\"" + volume_path + "\"");
+  if (!preset.empty()) overrides.insert(overrides.begin(), "tf.preset=\"" + preset + "\"");
+  fdvr::Scene scene = fdvr::parse_scene_text(fdvr::apply_overrides(text, overrides),
+                                             scene_path.empty() ? "<built-in>" : scene_path);
+  if (!volume_path.empty()) scene.volume.source = volume_path;  // relative to the working directory, not the scene
+  if (frames > 0) scene.quality.frames = frames;
+
+  fdvr::Volume volume = fdvr::load_scene_volume(scene);
+  fdvr::RenderParams params = fdvr::build_render_params(scene, volume);
+  fdvr::TransferTable table = fdvr::build_transfer_table(scene, volume);
+  auto renderer = fdvr::make_renderer(backend == "cuda" ? fdvr::Backend::Cuda : fdvr::Backend::Cpu);
+  renderer->set_volume(volume);
+  renderer->set_transfer(table);
+  double total_ms = 0.0;
+  fdvr::RenderStats stats;
+  for (int k = 0; k < scene.quality.frames; ++k) {
+    params.frame = uint32_t(k);
+    total_ms += renderer->render(params, k > 0, k == 0 ? &stats : nullptr);
+  }
+  fdvr::Image image;
+  renderer->read_image(image);
+  fdvr::write_image(image, out);
+
+  if (json) {
+    nlohmann::json j;
+    j["backend"] = backend;
+    j["device"] = renderer->device_name();
+    j["variant"] = fdvr::select_variant(params).name();
+    j["volume"] = volume.source;
+    j["dims"] = {volume.dims.x, volume.dims.y, volume.dims.z};
+    j["image"] = {params.camera.width, params.camera.height};
+    j["step_mm"] = params.step_mm;
+    j["frames"] = scene.quality.frames;
+    j["lens"] = {{"aperture_mm", params.lens.aperture_mm}, {"focus_mm", params.lens.focus_mm},
+                 {"half_range_mm", params.lens.half_range_mm}, {"n_max", params.lens.n_max}};
+    j["effects"] = {{"dof", scene.effects.dof}, {"tfbb", scene.effects.tfbb},
+                    {"fbcc", fdvr::fbcc_name(scene.effects.fbcc)}, {"edge", fdvr::edge_name(scene.effects.edge)},
+                    {"shading", scene.effects.shading}};
+    j["render_ms_total"] = total_ms;
+    j["render_ms_per_frame"] = total_ms / scene.quality.frames;
+    if (stats.steps) {
+      j["steps"] = stats.steps;
+      j["volume_fetches"] = stats.volume_fetches;
+      j["kernel_fetches"] = stats.kernel_fetches;
+    }
+    j["out"] = out;
+    std::cout << j.dump(2) << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const fdvr::InputError& e) {
+    std::fprintf(stderr, "focusdvr-render: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "focusdvr-render: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,12 @@
+# Writes a C++ source holding every config/presets/*.toml as a string, so tools need no config folder at run time.
+file(GLOB presets ${PRESET_DIR}/*.toml)
+list(SORT presets)
+set(body "// Generated from config/presets/*.toml by app/scene/embed_presets.cmake. Do not edit.\n#include <string>\n#include <utility>\n#include <vector>\nnamespace fdvr {\nconst std::vector<std::pair<std::string, std::string>>& embedded_presets() {\n  static const std::vector<std::pair<std::string, std::string>> p = {\n")
+foreach(f ${presets})
+  get_filename_component(name ${f} NAME_WE)
+  file(READ ${f} text)
+  string(APPEND body "    {\"${name}\", R\"fdvrpreset(${text})fdvrpreset\"},\n")
+endforeach()
+string(APPEND body "  };\n  return p;\n}\n}  // namespace fdvr\n")
+file(WRITE ${OUT}.tmp "${body}")
+execute_process(COMMAND ${CMAKE_COMMAND} -E copy_if_different ${OUT}.tmp ${OUT})

@@ -1,0 +1,29 @@
+// Trilinear reconstruction on the host, clamped to the edge voxels: the CPU twin of a CUDA 3D texture with
+// linear filtering and clamp addressing (voxel centres at integer index positions).
+#pragma once
+
+#include <cstddef>
+
+#include "common.h"
+
+namespace fdvr {
+
+struct CpuSampler {
+  const float* data = nullptr;
+  int nx = 0, ny = 0, nz = 0;
+
+  float sample(Vec3 p) const {
+    float x = clampf(p.x, 0.f, float(nx - 1)), y = clampf(p.y, 0.f, float(ny - 1)),
+          z = clampf(p.z, 0.f, float(nz - 1));
+    int i0 = int(x), j0 = int(y), k0 = int(z);
+    int i1 = i0 + 1 < nx ? i0 + 1 : i0, j1 = j0 + 1 < ny ? j0 + 1 : j0, k1 = k0 + 1 < nz ? k0 + 1 : k0;
+    float fx = x - float(i0), fy = y - float(j0), fz = z - float(k0);
+    const size_t sx = size_t(nx), sxy = size_t(nx) * size_t(ny);
+    auto at = [&](int i, int j, int k) { return data[size_t(k) * sxy + size_t(j) * sx + size_t(i)]; };
+    float c00 = lerpf(at(i0, j0, k0), at(i1, j0, k0), fx), c10 = lerpf(at(i0, j1, k0), at(i1, j1, k0), fx);
+    float c01 = lerpf(at(i0, j0, k1), at(i1, j0, k1), fx), c11 = lerpf(at(i0, j1, k1), at(i1, j1, k1), fx);
+    return lerpf(lerpf(c00, c10, fy), lerpf(c01, c11, fy), fz);
+  }
+};
+
+}  // namespace fdvr

@@ -1,0 +1,53 @@
+// Thin-lens circle of confusion and blur levels (design section 2).
+#pragma once
+
+#include "common.h"
+
+namespace fdvr {
+
+struct LensParams {
+  float aperture_mm = 0.f;     // Phi, aperture diameter
+  float focus_mm = 500.f;      // L, focus distance along the view axis
+  float half_range_mm = 0.f;   // h, half width of the in-focus band around L
+  float blur_scale = 1.f;      // the thesis's "blur power"
+  float pixel_pitch = 0.f;     // 2 tan(fov/2) / W: image-plane pixel size at unit depth
+  int n_max = 30;              // largest kernel size
+};
+
+// Circle of confusion in image pixels for a sample at camera depth Lp (mm along the view axis):
+//   c_px = Phi * max(0, |Lp - L| - h) / (Lp * L) / pixel_pitch.
+// Magnification cancels (see design 2), so the focal length only matters for validating L > f.
+// Extreme cases are defined, not left to floating point:
+//   Phi <= 0       -> 0 (in focus everywhere; the dispatcher also bypasses DoF entirely);
+//   Lp <= 0        -> +inf (a sample at or behind the lens is maximally blurred: the limit Lp -> 0+);
+//   L huge/tiny    -> computed as (excess / L) / Lp, which neither overflows nor divides inf by inf.
+FDVR_HD FDVR_INLINE float coc_pixels(const LensParams& lens, float Lp) {
+  if (!(lens.aperture_mm > 0.f)) return 0.f;
+  if (!(Lp > 0.f)) return INFINITY;
+  float excess = fabsf(Lp - lens.focus_mm) - lens.half_range_mm;
+  if (!(excess > 0.f)) return 0.f;
+  float angular = (excess / lens.focus_mm) / Lp;  // = |Lp - L| / (Lp L), the aperture's angular spread / Phi
+  return lens.aperture_mm * angular / lens.pixel_pitch;
+}
+
+// Kernel size n in [1, n_max]: n = clamp(1 + round(blur_scale * c_px), 1, n_max). NaN and inf clamp to n_max.
+FDVR_HD FDVR_INLINE int blur_level_from_coc(float c_px, float blur_scale, int n_max) {
+  float c = blur_scale * c_px;
+  if (!(c < float(n_max))) return n_max;  // also catches NaN and +inf
+  if (!(c > 0.f)) return 1;
+  int n = 1 + int(c + 0.5f);
+  return n > n_max ? n_max : n;
+}
+
+FDVR_HD FDVR_INLINE int dof_blur_level(const LensParams& lens, float Lp) {
+  if (!(lens.aperture_mm > 0.f)) return 1;
+  return blur_level_from_coc(coc_pixels(lens, Lp), lens.blur_scale, lens.n_max);
+}
+
+// DoF + TFBB rule (Algorithm 4.1): a sample blurred by TFBB keeps its TFBB level; a sample in focus by TFBB
+// takes the DoF blur of its depth.
+FDVR_HD FDVR_INLINE int combined_blur_level(int tfbb_level, int dof_level) {
+  return tfbb_level > 1 ? tfbb_level : dof_level;
+}
+
+}  // namespace fdvr

@@ -1,0 +1,77 @@
+// Kernel-point permutations for stochastic neighbourhood sampling (design section 3, thesis Algorithm 3.1).
+#pragma once
+
+#include <cstdint>
+
+#include "common.h"
+
+namespace fdvr {
+
+// The thesis's table: 732 primes, all larger than n_max^2 (between 1000 and 7000 for n_max <= 31).
+constexpr int kPrimeCount = 732;
+constexpr int kMaxKernel = 64;  // largest n_max supported; S holds kMaxKernel^2 entries
+
+// Marsaglia's multiply-with-carry generator (two 16-bit lags), seeded uniquely per ray and frame.
+struct Mwc {
+  uint32_t z, w;
+  FDVR_HD uint32_t next() {
+    z = 36969u * (z & 65535u) + (z >> 16);
+    w = 18000u * (w & 65535u) + (w >> 16);
+    return (z << 16) + w;
+  }
+};
+
+FDVR_HD FDVR_INLINE uint32_t hash_u32(uint32_t x) {  // lowbias32 finalizer: every input bit affects every output bit
+  x ^= x >> 16;
+  x *= 0x7feb352du;
+  x ^= x >> 15;
+  x *= 0x846ca68bu;
+  x ^= x >> 16;
+  return x;
+}
+
+// A per-ray, per-frame generator. z and w must avoid 0 and the generator's fixed points, so they are
+// forced into ranges that exclude them.
+FDVR_HD FDVR_INLINE Mwc make_ray_rng(uint32_t pixel, uint32_t frame, uint32_t seed) {
+  uint32_t h1 = hash_u32(pixel * 0x9e3779b9u ^ hash_u32(seed ^ 0x85ebca6bu));
+  uint32_t h2 = hash_u32(h1 ^ hash_u32(frame * 0xc2b2ae35u + 0x27d4eb2fu));
+  Mwc g;
+  g.z = (h2 % 0x9068fffeu) + 1u;           // in [1, 0x9068fffe]
+  g.w = (hash_u32(h2 ^ 0x68e31da4u) % 0x464ffffeu) + 1u;  // in [1, 0x464ffffe]
+  return g;
+}
+
+// Tables shared by all rays; built once on the host (see build_sampling_tables) and uploaded.
+struct SamplingTables {
+  const uint16_t* S = nullptr;  // kMaxKernel^2 entries: for every n, S[0..n^2) is a permutation of 0..n^2-1
+  const uint32_t* P = nullptr;  // kPrimeCount primes > n_max^2
+};
+
+// One window of n^2 steps: which kernel element is used at window-local step t (0-based).
+//   index = (S[((t + 1) * p) % n^2] + r2) % n^2; element = S[index]
+// Because p is a prime larger than n^2, (t+1)*p mod n^2 runs through every residue once per window, and
+// S restricted to [0, n^2) is a permutation, so every element appears exactly once.
+struct KernelWindow {
+  int n = 1;       // kernel size of the current window; 1 = no window open
+  int t = 0;       // steps taken in this window
+  uint32_t p = 1;  // prime of this window
+  uint32_t r2 = 0; // rotation of this window
+
+  // Returns the element (0..n^2-1) for the next step at kernel size n_new, opening a new window when the
+  // previous one is full or the kernel size changed (the rest of the old window is abandoned).
+  FDVR_HD FDVR_INLINE int next(int n_new, Mwc& rng, const SamplingTables& tabs) {
+    int nn = n_new * n_new;
+    if (n_new != n || t >= nn) {
+      n = n_new;
+      t = 0;
+      p = tabs.P[rng.next() % uint32_t(kPrimeCount)];
+      r2 = rng.next();
+    }
+    uint32_t idx = (uint32_t(tabs.S[(uint32_t(t + 1) * p) % uint32_t(nn)]) + r2 % uint32_t(nn)) % uint32_t(nn);
+    ++t;
+    return tabs.S[idx];
+  }
+  FDVR_HD void close() { n = 1; t = 0; }
+};
+
+}  // namespace fdvr

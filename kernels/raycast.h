@@ -1,0 +1,243 @@
+// The per-pixel ray caster, written once and compiled for the CPU backend and the CUDA backend.
+// A `Sampler` provides `float sample(Vec3 index_pos) const` (trilinear, clamp to edge): the CPU sampler reads an
+// array, the CUDA sampler a 3D texture. Template flags switch features off at compile time so a scene runs the
+// smallest variant that renders it (design sections 1-6).
+#pragma once
+
+#include "common.h"
+#include "fbcc.h"
+#include "lens.h"
+#include "permutation.h"
+#include "render_params.h"
+#include "transfer_function.h"
+
+namespace fdvr {
+
+struct RayCounters {
+  uint64_t steps = 0, fetches = 0, kernel_fetches = 0;
+};
+
+struct Ray {
+  Vec3 origin_i, dir_i;  // in voxel index space; parameter t is patient mm along the unit patient-space ray
+  float cos_theta = 1.f; // dot(unit ray, view axis): camera depth Lp = t * cos_theta
+  float t0 = 0.f, t1 = -1.f;
+};
+
+// Intersects [t0, t1] with the box lo..hi (index space).
+FDVR_HD FDVR_INLINE void clip_to_box(Ray& r, Vec3 lo, Vec3 hi) {
+  for (int a = 0; a < 3; ++a) {
+    float o = r.origin_i[a], d = r.dir_i[a];
+    if (fabsf(d) < 1e-20f) {  // parallel to the slab: inside or not at all
+      if (o < lo[a] || o > hi[a]) r.t1 = -1.f, r.t0 = 0.f;
+      continue;
+    }
+    float inv = 1.f / d;
+    float ta = (lo[a] - o) * inv, tb = (hi[a] - o) * inv;
+    if (ta > tb) { float s = ta; ta = tb; tb = s; }
+    r.t0 = maxf(r.t0, ta);
+    r.t1 = minf(r.t1, tb);
+  }
+}
+
+FDVR_HD FDVR_INLINE Ray setup_ray(const RenderParams& p, int px, int py, bool with_blur_margin) {
+  const Camera& c = p.camera;
+  Vec3 d = c.forward + c.right * ((float(px) + 0.5f - 0.5f * float(c.width)) * c.pixel_pitch) +
+           c.up * ((0.5f * float(c.height) - float(py) - 0.5f) * c.pixel_pitch);
+  float inv_len = 1.f / length(d);
+  d = d * inv_len;
+  Ray r;
+  r.cos_theta = inv_len;
+  r.origin_i = p.patient_to_index.point(c.position);
+  r.dir_i = p.patient_to_index.vector(d);
+  r.t0 = 0.f;
+  r.t1 = 3.0e38f;
+  float m = with_blur_margin ? p.blur_margin_index : 0.f;
+  clip_to_box(r, p.crop_lo - Vec3{m, m, m}, p.crop_hi + Vec3{m, m, m});
+  for (int i = 0; i < p.clip_plane_count; ++i) {
+    const ClipPlane& cp = p.clip_planes[i];
+    float dist = dot(cp.normal, r.origin_i) - cp.offset, dn = dot(cp.normal, r.dir_i);
+    if (fabsf(dn) < 1e-20f) {
+      if (dist < 0.f) r.t1 = -1.f;
+    } else if (dn > 0.f) {
+      r.t0 = maxf(r.t0, -dist / dn);
+    } else {
+      r.t1 = minf(r.t1, -dist / dn);
+    }
+  }
+  return r;
+}
+
+FDVR_HD FDVR_INLINE bool inside_visible(const RenderParams& p, Vec3 x) {
+  if (x.x < p.crop_lo.x || x.y < p.crop_lo.y || x.z < p.crop_lo.z || x.x > p.crop_hi.x || x.y > p.crop_hi.y ||
+      x.z > p.crop_hi.z)
+    return false;
+  for (int i = 0; i < p.clip_plane_count; ++i)
+    if (dot(p.clip_planes[i].normal, x) < p.clip_planes[i].offset) return false;
+  return true;
+}
+
+// A classified sample: colour (not premultiplied), per-step opacity, TFBB level.
+struct Sample {
+  Vec3 c;
+  float a;
+  int blur;
+};
+
+FDVR_HD FDVR_INLINE Sample classify(const TransferTableView& tf, float v, float ds) {
+  float f = (v - tf.v0) * tf.inv_dv;
+  f = clampf(f, 0.f, float(tf.size - 1));
+  int i = int(f);
+  if (i > tf.size - 2) i = tf.size - 2;
+  float w = f - float(i);
+  Vec4 e0 = tf.rgb_sigma[i], e1 = tf.rgb_sigma[i + 1];
+  Sample s;
+  s.c = {lerpf(e0.x, e1.x, w), lerpf(e0.y, e1.y, w), lerpf(e0.z, e1.z, w)};
+  float sigma = lerpf(e0.w, e1.w, w);
+  s.a = -expm1f(-sigma * ds);  // 1 - exp(-sigma ds): in [0, 1] for any sigma * ds, however stiff
+  s.blur = tf.blur[w < 0.5f ? i : i + 1];
+  return s;
+}
+
+template <class Sampler>
+FDVR_HD FDVR_INLINE Vec3 shade(const RenderParams& p, const Sampler& vol, Vec3 x, Vec3 c, Vec3 view_dir_i) {
+  // Central differences in index space; the patient-space gradient is A^T g (A = patient_to_index).
+  Vec3 g{vol.sample(x + Vec3{1, 0, 0}) - vol.sample(x - Vec3{1, 0, 0}),
+         vol.sample(x + Vec3{0, 1, 0}) - vol.sample(x - Vec3{0, 1, 0}),
+         vol.sample(x + Vec3{0, 0, 1}) - vol.sample(x - Vec3{0, 0, 1})};
+  const Mat3& A = p.patient_to_index.A;
+  Vec3 gp{A.m[0][0] * g.x + A.m[1][0] * g.y + A.m[2][0] * g.z, A.m[0][1] * g.x + A.m[1][1] * g.y + A.m[2][1] * g.z,
+          A.m[0][2] * g.x + A.m[1][2] * g.y + A.m[2][2] * g.z};
+  float gl = length(gp);
+  if (!(gl > 1e-6f)) return c;  // homogeneous: no surface to light
+  Vec3 n = gp / gl;
+  (void)view_dir_i;
+  float ndl = fabsf(dot(n, p.camera.forward));  // headlight, two-sided
+  float spec = powf(ndl, p.shade.shininess);
+  float k = p.shade.ambient + p.shade.diffuse * ndl;
+  return {minf(c.x * k + p.shade.specular * spec, 1.f), minf(c.y * k + p.shade.specular * spec, 1.f),
+          minf(c.z * k + p.shade.specular * spec, 1.f)};
+}
+
+template <class Sampler, bool Shade, bool CountStats>
+FDVR_HD FDVR_INLINE Sample sample_at(const RenderParams& p, const Sampler& vol, const TransferTableView& tf, Vec3 x,
+                                     float ds, RayCounters& cnt) {
+  if (!inside_visible(p, x)) return {{p.empty_rgba.x, p.empty_rgba.y, p.empty_rgba.z}, 0.f, 1};
+  if constexpr (CountStats) ++cnt.fetches;
+  Sample s = classify(tf, vol.sample(x), ds);
+  if constexpr (Shade) {
+    if (s.a > 0.f) s.c = shade(p, vol, x, s.c, Vec3{});
+  }
+  return s;
+}
+
+template <class Sampler, KernelSampling K, bool Dof, bool Tfbb, bool Shade, bool CountStats>
+FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferTableView& tf,
+                      const SamplingTables& tabs, int px, int py, RayCounters& cnt) {
+  constexpr bool kBlur = K != KernelSampling::None;
+  Ray ray = setup_ray(p, px, py, kBlur && Dof);
+  Vec4 acc{0.f, 0.f, 0.f, 0.f};
+  uint32_t pixel = uint32_t(py) * uint32_t(p.camera.width) + uint32_t(px);
+  if (ray.t1 > ray.t0) {
+    const float step = p.step_mm, h = 0.5f * step;
+    // Each step stands for the segment [tc - h, tc + h] clipped to the ray's interval, and is sampled at the
+    // clipped segment's midpoint with its exact length ds: the lengths add up to t1 - t0 exactly, so a
+    // homogeneous medium composites to exp(-sigma L) at any step. Centres are index * step (plus a fixed
+    // per-pixel jitter), never a running sum, so long rays do not drift and neighbouring rays share depth shells.
+    float jitter = p.jitter ? float(hash_u32(pixel ^ hash_u32(p.seed * 0x632be5abu)) >> 8) * (1.f / 16777216.f) : 0.f;
+    float kf = ceilf((ray.t0 - h) / step - jitter);
+    Mwc rng = make_ray_rng(pixel, p.frame, p.seed);
+    KernelWindow window;
+    Vec3 kr{}, ku{};  // index-space image-plane axes scaled by the pixel pitch
+    if constexpr (kBlur) {
+      kr = p.patient_to_index.vector(p.camera.right) * p.camera.pixel_pitch;
+      ku = p.patient_to_index.vector(p.camera.up) * p.camera.pixel_pitch;
+    }
+    for (int s = 0; s < p.max_steps; ++s) {
+      float tc = (kf + float(s) + jitter) * step;
+      float ta = maxf(tc - h, ray.t0), tb = minf(tc + h, ray.t1);
+      if (ta >= ray.t1) break;
+      if (!(tb > ta)) continue;
+      float ds = tb - ta, t = 0.5f * (ta + tb);
+      Vec3 x = ray.origin_i + ray.dir_i * t;
+      if constexpr (CountStats) ++cnt.steps;
+      Sample centre = sample_at<Sampler, Shade, CountStats>(p, vol, tf, x, ds, cnt);
+      Sample out = centre;
+      if constexpr (kBlur) {
+        float Lp = t * ray.cos_theta;
+        int n = 1;
+        if constexpr (Dof && Tfbb) n = combined_blur_level(centre.blur, dof_blur_level(p.lens, Lp));
+        else if constexpr (Dof) n = dof_blur_level(p.lens, Lp);
+        else n = centre.blur > p.lens.n_max ? p.lens.n_max : centre.blur;
+        if (n > 1) {
+          float half = 0.5f * float(n - 1);
+          Vec3 pr = kr * Lp, pu = ku * Lp;  // one pixel of lateral offset at this depth
+          if constexpr (K == KernelSampling::FullKernel) {
+            Vec3 csum{0, 0, 0};
+            float asum = 0.f;
+            for (int j = 0; j < n; ++j)
+              for (int i = 0; i < n; ++i) {
+                Vec3 xk = x + pr * (float(i) - half) + pu * (float(j) - half);
+                if constexpr (CountStats) ++cnt.kernel_fetches;
+                Sample sk = sample_at<Sampler, Shade, CountStats>(p, vol, tf, xk, ds, cnt);
+                csum = csum + sk.c;
+                asum += sk.a;
+              }
+            float inv = 1.f / float(n * n);
+            out.c = csum * inv;
+            out.a = asum * inv;
+          } else {
+            int e;
+            if constexpr (K == KernelSampling::Random) e = int(rng.next() % uint32_t(n * n));
+            else e = window.next(n, rng, tabs);
+            Vec3 off = pr * (float(e / n) - half) + pu * (float(e % n) - half);
+            if constexpr (CountStats) ++cnt.kernel_fetches;
+            Sample s1 = sample_at<Sampler, Shade, CountStats>(p, vol, tf, x + off, ds, cnt);
+            if constexpr (K == KernelSampling::StochasticNoReflection) {
+              out.c = s1.c;
+              out.a = s1.a;
+            } else {
+              // Central reflection: the point reflection of the kernel point through A'; RGBA averaged.
+              if constexpr (CountStats) ++cnt.kernel_fetches;
+              Sample s2 = sample_at<Sampler, Shade, CountStats>(p, vol, tf, x - off, ds, cnt);
+              out.c = (s1.c + s2.c) * 0.5f;
+              out.a = 0.5f * (s1.a + s2.a);
+            }
+          }
+        } else {
+          window.close();
+        }
+        if (p.fbcc != FbccMode::None) out.c = apply_fbcc(p.fbcc, out.c, n, p.lens.n_max, p.fbcc_strength);
+      } else {
+        if (p.fbcc != FbccMode::None) out.c = apply_fbcc(p.fbcc, out.c, 1, p.lens.n_max, p.fbcc_strength);
+      }
+      float w = (1.f - acc.w) * out.a;
+      acc.x += w * out.c.x;
+      acc.y += w * out.c.y;
+      acc.z += w * out.c.z;
+      acc.w += w;
+      if (acc.w >= p.early_termination) break;
+    }
+  }
+  float rest = 1.f - acc.w;
+  return {acc.x + rest * p.background.x, acc.y + rest * p.background.y, acc.z + rest * p.background.z,
+          acc.w + rest * p.background.w};
+}
+
+// The machine's ceiling for the bench: the same rays and steps, nothing but trilinear fetches.
+template <class Sampler>
+FDVR_HD float cast_ray_fetch_only(const RenderParams& p, const Sampler& vol, int px, int py, uint64_t& steps) {
+  Ray ray = setup_ray(p, px, py, false);
+  float sum = 0.f;
+  if (ray.t1 > ray.t0) {
+    float kf = ceilf(ray.t0 / p.step_mm);
+    for (int s = 0; s < p.max_steps; ++s) {
+      float t = (kf + float(s)) * p.step_mm;
+      if (t > ray.t1) break;
+      sum += vol.sample(ray.origin_i + ray.dir_i * t);
+      ++steps;
+    }
+  }
+  return sum;
+}
+
+}  // namespace fdvr

@@ -1,0 +1,39 @@
+#include "renderer.h"
+
+#include <stdexcept>
+
+#include "cuda_backend.h"
+
+namespace fdvr {
+
+std::unique_ptr<Renderer> make_cpu_renderer();
+
+std::unique_ptr<Renderer> make_renderer(Backend backend) {
+  if (backend == Backend::Cpu) return make_cpu_renderer();
+#if FOCUSDVR_HAVE_CUDA
+  return make_cuda_renderer();
+#else
+  throw std::runtime_error("the CUDA backend is not built into this binary (configure with -DFOCUSDVR_CUDA=ON)");
+#endif
+}
+
+bool cuda_backend_available(std::string* why) {
+#if FOCUSDVR_HAVE_CUDA
+  return cuda_device_present(why);
+#else
+  if (why) *why = "built without CUDA";
+  return false;
+#endif
+}
+
+Image render_progressive(Renderer& r, RenderParams p, int frames) {
+  for (int k = 0; k < frames; ++k) {
+    p.frame = uint32_t(k);
+    r.render(p, k > 0);
+  }
+  Image out;
+  r.read_image(out);
+  return out;
+}
+
+}  // namespace fdvr

@@ -1,0 +1,50 @@
+// The renderer interface both backends implement, and the dispatcher that picks the smallest kernel
+// variant for a frame's feature set.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "image.h"
+#include "render_params.h"
+#include "transfer_function.h"
+#include "volume.h"
+
+namespace fdvr {
+
+enum class Backend { Cpu, Cuda };
+
+// Which compiled variant renders a frame: the features that are really in use (e.g. Phi = 0 turns DoF off).
+struct KernelVariant {
+  KernelSampling sampling = KernelSampling::None;
+  bool dof = false, tfbb = false, shading = false;
+  std::string name() const;
+};
+KernelVariant select_variant(const RenderParams& p);
+
+class Renderer {
+ public:
+  virtual ~Renderer() = default;
+  virtual Backend backend() const = 0;
+  virtual std::string device_name() const = 0;
+  virtual void set_volume(const Volume& volume) = 0;
+  virtual void set_transfer(const TransferTable& table) = 0;
+
+  // Renders frame `p.frame` of the view. With accumulate=false the result replaces the image; with true it is
+  // averaged with the frames rendered since the last non-accumulating call (progressive refinement).
+  // Returns the time the frame took on the backend in milliseconds (CUDA events on the GPU).
+  virtual double render(const RenderParams& p, bool accumulate, RenderStats* stats = nullptr) = 0;
+  // The machine's ceiling: the same rays, nothing but trilinear fetches; returns ms and the step count.
+  virtual double render_fetch_only(const RenderParams& p, uint64_t* steps) = 0;
+  virtual int frames_accumulated() const = 0;
+  virtual void read_image(Image& out) = 0;
+};
+
+// Throws std::runtime_error naming the problem when the backend is not built or no device is present.
+std::unique_ptr<Renderer> make_renderer(Backend backend);
+bool cuda_backend_available(std::string* why = nullptr);
+
+// Renders frames 0..frames-1 and returns their mean (frame k of a still view = the mean of its first k).
+Image render_progressive(Renderer& r, RenderParams p, int frames);
+
+}  // namespace fdvr

@@ -1,0 +1,68 @@
+#include "transfer_function.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace fdvr {
+
+namespace {
+float mapped_value(const TransferFunction& tf, float value) {
+  return (value - tf.width_center) * tf.width_scale + tf.width_center + tf.level_shift;
+}
+}  // namespace
+
+float material_opacity(const TransferFunction& tf, const Material& m, float v) {
+  const auto& pts = m.opacity;
+  if (pts.empty()) return 0.f;
+  // Control points move with window/level; evaluate the curve at the moved positions.
+  float prev_v = mapped_value(tf, pts[0].value);
+  if (v < prev_v) return 0.f;
+  for (size_t i = 1; i < pts.size(); ++i) {
+    float cur_v = mapped_value(tf, pts[i].value);
+    if (v <= cur_v) {
+      float span = cur_v - prev_v;
+      float s = span > 0.f ? (v - prev_v) / span : 1.f;
+      return clampf(lerpf(pts[i - 1].opacity, pts[i].opacity, s), 0.f, 1.f);
+    }
+    prev_v = cur_v;
+  }
+  return v == prev_v ? clampf(pts.back().opacity, 0.f, 1.f) : 0.f;
+}
+
+TransferTable bake(const TransferFunction& tf, float v0, float v1, int size) {
+  if (size < 2) throw std::invalid_argument("transfer table needs at least 2 entries");
+  if (!(v1 > v0)) v1 = v0 + 1.f;
+  if (!(tf.reference_step_mm > 0.f)) throw std::invalid_argument("reference step must be positive");
+  TransferTable t;
+  t.v0 = v0;
+  t.v1 = v1;
+  t.rgb_sigma.resize(size_t(size));
+  t.blur.assign(size_t(size), 1);
+  t.material.assign(size_t(size), 0);
+  for (int i = 0; i < size; ++i) {
+    float v = v0 + (v1 - v0) * float(i) / float(size - 1);
+    double transmit = 1.0, wsum = 0.0;
+    Vec3 c{0, 0, 0};
+    float best = 0.f;
+    for (size_t m = 0; m < tf.materials.size(); ++m) {
+      const Material& mat = tf.materials[m];
+      float a = material_opacity(tf, mat, v);
+      if (a <= 0.f) continue;
+      transmit *= 1.0 - double(a);
+      c = c + mat.color * a;
+      wsum += a;
+      if (a > best) {
+        best = a;
+        t.blur[size_t(i)] = uint8_t(std::clamp(mat.blur, 1, 255));
+        t.material[size_t(i)] = uint8_t(m + 1);
+      }
+    }
+    if (wsum > 0.0) c = c / float(wsum);
+    double sigma = transmit <= 0.0 ? double(kMaxSigma) : -std::log(transmit) / tf.reference_step_mm;
+    t.rgb_sigma[size_t(i)] = {c.x, c.y, c.z, float(std::min(sigma, double(kMaxSigma)))};
+  }
+  return t;
+}
+
+}  // namespace fdvr

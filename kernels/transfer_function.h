@@ -1,0 +1,63 @@
+// Transfer function: named materials (value ranges with colour, opacity and a TFBB blur level), baked into a
+// lookup table the ray caster reads on the CPU and the GPU alike.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common.h"
+
+namespace fdvr {
+
+struct ControlPoint {
+  float value = 0.f;   // scalar value in the volume's units (e.g. HU)
+  float opacity = 0.f; // opacity per reference step, in [0, 1]
+};
+
+struct Material {
+  std::string name;
+  Vec3 color{1, 1, 1};                // RGB in [0, 1], not premultiplied
+  std::vector<ControlPoint> opacity;  // piecewise linear, values strictly increasing; 0 outside
+  int blur = 1;                       // TFBB kernel size n in [1, n_max]; 1 = sharp
+};
+
+struct TransferFunction {
+  std::vector<Material> materials;
+  float reference_step_mm = 1.f;  // opacities are per this path length; per-step opacity is 1-(1-a0)^(ds/ds0)
+  float level_shift = 0.f;        // window/level: shifts every control point by this many units
+  float width_scale = 1.f;        // window/level: scales control points about `width_center`
+  float width_center = 0.f;
+  std::string units = "HU";       // units the control points are written in
+};
+
+// The baked table: entry i covers value v0 + i * (v1 - v0) / (size - 1); linear interpolation between entries.
+struct TransferTableView {
+  const Vec4* rgb_sigma = nullptr;  // colour and extinction per mm (sigma = -ln(1 - a0) / ds0)
+  const uint8_t* blur = nullptr;    // TFBB level of the dominant material
+  int size = 0;
+  float v0 = 0.f, inv_dv = 1.f;
+};
+
+struct TransferTable {
+  float v0 = 0.f, v1 = 1.f;
+  std::vector<Vec4> rgb_sigma;
+  std::vector<uint8_t> blur;
+  std::vector<uint8_t> material;  // dominant material index + 1; 0 = none
+  TransferTableView view() const {
+    return {rgb_sigma.data(), blur.data(), int(rgb_sigma.size()), v0, float(rgb_sigma.size() - 1) / (v1 - v0)};
+  }
+};
+
+// Largest extinction stored: sigma * step beyond ~100 is opaque in float anyway; a finite cap keeps
+// sigma * ds finite for every step and makes an opacity of exactly 1 representable.
+constexpr float kMaxSigma = 1e30f;
+
+// Bakes over [v0, v1] with `size` entries. Where materials overlap, opacities combine as independent
+// absorbers (1 - prod(1 - a_i)), colours are opacity-weighted, and the blur level is the dominant material's.
+TransferTable bake(const TransferFunction& tf, float v0, float v1, int size = 4096);
+
+// Opacity of one material at value v (after window/level), for tests and the HUD.
+float material_opacity(const TransferFunction& tf, const Material& m, float v);
+
+}  // namespace fdvr

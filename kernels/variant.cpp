@@ -1,0 +1,22 @@
+#include "renderer.h"
+
+namespace fdvr {
+
+std::string KernelVariant::name() const {
+  static const char* names[] = {"full-focus", "stochastic", "random", "stochastic-no-reflection", "full-kernel"};
+  std::string s = names[int(sampling)];
+  if (sampling != KernelSampling::None) s += dof && tfbb ? "+dof+tfbb" : (dof ? "+dof" : "+tfbb");
+  if (shading) s += "+shading";
+  return s;
+}
+
+KernelVariant select_variant(const RenderParams& p) {
+  KernelVariant v;
+  v.shading = p.shading;
+  v.dof = p.dof && p.lens.aperture_mm > 0.f;  // Phi = 0 is exactly full focus: no DoF work at all
+  v.tfbb = p.tfbb;
+  if (v.dof || v.tfbb) v.sampling = p.sampling == KernelSampling::None ? KernelSampling::Stochastic : p.sampling;
+  return v;
+}
+
+}  // namespace fdvr

@@ -1,0 +1,8 @@
+add_library(focusdvr_image_io STATIC image_io.cpp)
+target_include_directories(focusdvr_image_io PUBLIC ${CMAKE_SOURCE_DIR})
+if(PNG_FOUND)
+  target_link_libraries(focusdvr_image_io PUBLIC PNG::PNG)
+  target_compile_definitions(focusdvr_image_io PRIVATE FOCUSDVR_HAVE_PNG=1)
+else()
+  target_compile_definitions(focusdvr_image_io PRIVATE FOCUSDVR_HAVE_PNG=0)
+endif()
