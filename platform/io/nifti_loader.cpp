@@ -6,6 +6,7 @@
 
 #if FOCUSDVR_HAVE_NIFTI
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -63,7 +64,8 @@ bool is_gzip_name(const std::string& path) {
   return path.size() > 3 && path.compare(path.size() - 3, 3, ".gz") == 0;
 }
 
-// Validates the raw header; returns the number of voxel-data bytes the file must hold (all volumes).
+// Validates the raw header; returns the number of voxel-data bytes the file must hold (all volumes, though
+// only the first is read).
 unsigned long long validate_header(const nifti_1_header& h, const LoadOptions& options, const std::string& path) {
   if (h.sizeof_hdr != 348 || (std::strcmp(h.magic, "n+1") != 0 && std::strcmp(h.magic, "ni1") != 0))
     throw InputError(path + ": not a NIfTI-1 file (sizeof_hdr " + std::to_string(h.sizeof_hdr) + ", magic missing)");
@@ -83,12 +85,9 @@ unsigned long long validate_header(const nifti_1_header& h, const LoadOptions& o
     throw InputError(path + ": unsupported NIfTI datatype " + std::to_string(h.datatype) + " (" +
                      nifti_datatype_string(h.datatype) + "); scalar integer or float voxels are needed");
   unsigned long long bytes = static_cast<unsigned long long>(d[1]) * d[2] * d[3] * bpv;
-  if (volumes > 1) {
-    // Only the first volume is used, but niftilib reads them all: refuse what would not fit.
-    if (bytes * volumes / volumes != bytes || bytes * volumes > options.max_bytes)
-      throw InputError(path + ": " + std::to_string(volumes) + " volumes of " + std::to_string(bytes >> 20) +
-                       " MiB each exceed the size limit");
-  }
+  if (volumes > 1) spdlog::warn("{}: {} volumes; using the first", path, volumes);
+  if (volumes > (1ULL << 40) / bytes)  // only for the file-size check below, which must not overflow
+    throw InputError(path + ": absurd number of volumes (" + std::to_string(volumes) + ")");
   return bytes * volumes;
 }
 
@@ -108,6 +107,32 @@ Affine nifti_affine_lps(const nifti_image& nim, const std::string& path) {
   if (!std::isfinite(a.t.x) || !std::isfinite(a.t.y) || !std::isfinite(a.t.z) || !invert(a, inverse))
     throw InputError(path + ": the voxel-to-world matrix is singular or not finite (check pixdim and sform)");
   return a;
+}
+
+
+// Reads the first volume's bytes with znzlib. Not nifti_image_load: that silently turns NaN/Inf floats
+// into 0 (hiding them from sanitize_voxels' count) and zero-fills a short gzip stream.
+std::vector<char> read_first_volume(const nifti_image& nim, const std::string& data_file) {
+  const std::size_t bytes = static_cast<std::size_t>(nim.nx) * nim.ny * nim.nz * nim.nbyper;
+  std::vector<char> data(bytes);
+  znzFile fp = znzopen(data_file.c_str(), "rb", nifti_is_gzfile(data_file.c_str()));
+  if (znz_isnull(fp)) throw InputError(data_file + ": cannot open the voxel data");
+  std::size_t got = 0;
+  if (znzseek(fp, nim.iname_offset, SEEK_SET) >= 0) {  // fseek gives 0, gzseek the new offset
+    while (got < bytes) {  // gzip reads are limited to what fits an int: read in chunks
+      std::size_t chunk = std::min<std::size_t>(bytes - got, std::size_t(1) << 30);
+      std::size_t n = znzread(data.data() + got, 1, chunk, fp);
+      if (n == 0 || n == static_cast<std::size_t>(-1)) break;
+      got += n;
+    }
+  }
+  znzclose(fp);
+  if (got < bytes)
+    throw InputError(data_file + ": truncated or corrupt voxel data (read " + std::to_string(got) + " of the " +
+                     std::to_string(bytes) + " bytes the header promises)");
+  if (nim.byteorder != nifti_short_order() && nim.nbyper > 1)
+    nifti_swap_Nbytes(static_cast<std::size_t>(nim.nx) * nim.ny * nim.nz, nim.nbyper, data.data());
+  return data;
 }
 
 }  // namespace
@@ -135,13 +160,7 @@ Volume load_nifti(const std::string& path, const LoadOptions& options) {
                        " bytes (voxel data from offset " + std::to_string(nim->iname_offset) + "), the file has " +
                        std::to_string(ec ? 0ULL : static_cast<unsigned long long>(size)));
   }
-  // nifti_image_load fails (-1) when fewer bytes than needed could be read, which is how a truncated or
-  // corrupt .nii.gz shows up.
-  if (nifti_image_load(nim.get()) < 0 || nim->data == nullptr)
-    throw InputError(data_file + ": truncated or corrupt voxel data (fewer than the " + std::to_string(data_bytes) +
-                     " bytes the header promises could be read)");
-  if (nim->nt * nim->nu * nim->nv * nim->nw > 1)
-    spdlog::warn("{}: {} volumes; using the first", path, nim->nt * nim->nu * nim->nv * nim->nw);
+  std::vector<char> data = read_first_volume(*nim, data_file);
 
   Volume v;
   v.source = path;
@@ -149,7 +168,7 @@ Volume load_nifti(const std::string& path, const LoadOptions& options) {
   v.index_to_patient = nifti_affine_lps(*nim, path);
   ValueMapping mapping = resolve_mapping(options, nim->scl_slope, nim->scl_inter, false, path);
   v.units = mapping.units;
-  convert_any(nim->datatype, nim->data, v.voxel_count(), mapping, v.voxels);
+  convert_any(nim->datatype, data.data(), v.voxel_count(), mapping, v.voxels);
   sanitize_and_report(v);
   return v;
 }

@@ -1,0 +1,113 @@
+// Bad DICOM folders, made from copies of the shared series edited with GDCM.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "platform/io/volume_io.h"
+#include "test_dicom_util.h"
+#include "test_io_util.h"
+
+namespace fdvr {
+namespace {
+
+using test::input_error_message;
+using ::testing::HasSubstr;
+
+#define SKIP_WITHOUT_SERIES()                                                    \
+  if (test::series_files().size() != 28) GTEST_SKIP() << "shared DICOM series absent"
+
+std::vector<std::string> plain_names() {
+  std::vector<std::string> names;
+  for (int i = 1; i <= 28; ++i) names.push_back((i < 10 ? "0" : "") + std::to_string(i) + ".dcm");
+  return names;
+}
+
+TEST(DicomBadInput, MissingFolder) {
+  test::TempDir tmp;
+  std::string path = tmp.file("no-such-series");
+  std::string msg = input_error_message([&] { load_volume(path); });
+  EXPECT_THAT(msg, HasSubstr(path));
+  EXPECT_THAT(msg, HasSubstr("no such file or folder"));
+}
+
+TEST(DicomBadInput, EmptyFolder) {
+  test::TempDir tmp;
+  std::string msg = input_error_message([&] { load_volume(tmp.path().string()); });
+  EXPECT_THAT(msg, HasSubstr(tmp.path().string()));
+  EXPECT_THAT(msg, HasSubstr("empty folder"));
+}
+
+TEST(DicomBadInput, FolderWithoutDicom) {
+  test::TempDir tmp;
+  std::ofstream(tmp.file("a.txt")) << "hello";
+  std::ofstream(tmp.file("b.dcm")) << "not dicom at all, despite the name";
+  std::string msg = input_error_message([&] { load_volume(tmp.path().string()); });
+  EXPECT_THAT(msg, HasSubstr("no DICOM image slices"));
+}
+
+TEST(DicomBadInput, TwoSeriesNeedAChoice) {
+  SKIP_WITHOUT_SERIES();
+  test::TempDir tmp;
+  test::copy_series(tmp.path().string(), plain_names());
+  const std::string other = "1.2.826.0.1.3680043.2.1125.42";
+  for (int i = 15; i <= 28; ++i) test::set_series_uid(tmp.file(std::to_string(i) + ".dcm"), other);
+  std::string original = test::read_tag_string(tmp.file("01.dcm"), 0x0020, 0x000e);
+  ASSERT_FALSE(original.empty());
+
+  std::string msg = input_error_message([&] { load_volume(tmp.path().string()); });
+  EXPECT_THAT(msg, HasSubstr("2 series"));
+  EXPECT_THAT(msg, HasSubstr(original + " (14 slices)"));
+  EXPECT_THAT(msg, HasSubstr(other + " (14 slices)"));
+
+  LoadOptions o;
+  o.series_uid = other;
+  Volume v = load_volume(tmp.path().string(), o);  // slices 15..28 only: gaps 7.38 mm along z
+  EXPECT_NEAR(v.spacing().z * (v.dims.z - 1), (157.776 - 61.836) * std::cos(18.5 * M_PI / 180), 0.05);
+
+  o.series_uid = "9.9.9";
+  EXPECT_THAT(input_error_message([&] { load_volume(tmp.path().string(), o); }), HasSubstr("no series 9.9.9"));
+}
+
+TEST(DicomBadInput, InconsistentSliceSize) {
+  SKIP_WITHOUT_SERIES();
+  test::TempDir tmp;
+  test::copy_series(tmp.path().string(), plain_names());
+  test::shrink_to(tmp.file("07.dcm"), 256, 256);
+  std::string msg = input_error_message([&] { load_volume(tmp.path().string()); });
+  EXPECT_THAT(msg, HasSubstr("07.dcm"));
+  EXPECT_THAT(msg, HasSubstr("256x256"));
+  EXPECT_THAT(msg, HasSubstr("512x512"));
+}
+
+TEST(DicomBadInput, InconsistentOrientation) {
+  SKIP_WITHOUT_SERIES();
+  test::TempDir tmp;
+  test::copy_series(tmp.path().string(), plain_names());
+  test::set_orientation(tmp.file("12.dcm"), "1\\0\\0\\0\\1\\0");
+  std::string msg = input_error_message([&] { load_volume(tmp.path().string()); });
+  EXPECT_THAT(msg, HasSubstr("12.dcm"));
+  EXPECT_THAT(msg, HasSubstr("ImageOrientationPatient"));
+}
+
+TEST(DicomBadInput, DuplicateSlice) {
+  SKIP_WITHOUT_SERIES();
+  test::TempDir tmp;
+  test::copy_series(tmp.path().string(), plain_names());
+  std::filesystem::copy_file(tmp.file("05.dcm"), tmp.file("05-copy.dcm"));
+  std::string msg = input_error_message([&] { load_volume(tmp.path().string()); });
+  EXPECT_THAT(msg, HasSubstr("same position"));
+  EXPECT_THAT(msg, HasSubstr("05"));
+}
+
+TEST(DicomBadInput, SizeLimit) {
+  SKIP_WITHOUT_SERIES();
+  LoadOptions o;
+  o.max_bytes = 10 << 20;  // 28 slices of 512x512 floats need 28 MiB
+  std::string msg = input_error_message([&] { load_volume(test::dicom_series_dir(), o); });
+  EXPECT_THAT(msg, HasSubstr("512x512x28"));
+}
+
+}  // namespace
+}  // namespace fdvr
