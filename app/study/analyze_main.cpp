@@ -15,7 +15,7 @@ using namespace fdvr::study;
 int main(int argc, char** argv) {
   CLI::App app{"Analyse a focusdvr reader study: the nine measures of the thesis's table 5.2, one-way ANOVA, "
                "Bonferroni comparisons, box plots and the summary table"};
-  std::string input, out_dir, study_name, family = "all", title;
+  std::string input, out_dir, study_name, family = "all", title, trial_type = "all";
   AnalysisOptions options;
   bool per_trial = false, no_plots = false, export_csv = false;
   app.add_option("input", input, "study database (.db, SQLite) or a trials.csv export")->required();
@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
   app.add_option("--family", family, "Bonferroni family deciding the summary: all (all pairs, as the thesis) or reference")
       ->check(CLI::IsMember({"all", "reference"}));
   app.add_option("--title", title, "report title");
+  app.add_option("--trials", trial_type, "which trials: all, still or interactive")
+      ->check(CLI::IsMember({"all", "still", "interactive"}));
   app.add_flag("--no-plots", no_plots, "write the gnuplot script and data, do not run gnuplot");
   app.add_flag("--export-csv", export_csv, "also write trials.csv and events.csv (pseudonymized) from a database");
   CLI11_PARSE(app, argc, argv);
@@ -59,6 +61,13 @@ int main(int argc, char** argv) {
       }
     } else {
       trials = read_trials_csv(input);
+    }
+    if (trial_type != "all") {
+      const TrialType keep = trial_type == "still" ? TrialType::Still : TrialType::Interactive;
+      std::vector<TrialRecord> kept;
+      for (const auto& t : trials)
+        if (t.trial == keep) kept.push_back(t);
+      trials.swap(kept);
     }
     if (trials.empty()) throw fdvr::InputError(input + ": no completed trials" + (study_name.empty() ? "" : " in study '" + study_name + "'"));
     options.title = !title.empty() ? title : "Reader study" + (study_name.empty() ? std::string() : ": " + study_name);

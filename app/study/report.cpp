@@ -191,12 +191,21 @@ std::string markdown_report(const Analysis& a, const std::vector<std::string>& p
          << " |\n";
     }
     if (!r.vs_reference.empty()) {
-      md << "\nAgainst FF/NCC (Bonferroni, m = " << r.vs_reference.size() << "; method minus reference, "
-         << num(100 * (1 - o.alpha), 3) << "% simultaneous interval):\n\n";
-      md << "| Method | difference | interval | adjusted p | verdict |\n|---|--:|:-:|--:|:-:|\n";
-      for (const Comparison& c : r.vs_reference)
+      md << "\nAgainst FF/NCC (method minus reference, " << num(100 * (1 - o.alpha), 3)
+         << "% simultaneous Bonferroni intervals; m = " << r.vs_reference.size()
+         << " comparisons with the reference, and within the family of all pairs). The verdict uses the "
+         << (o.family == SummaryFamily::AllPairs ? "all-pairs" : "reference") << " family and needs the ANOVA's p < alpha:\n\n";
+      md << "| Method | difference | interval | adjusted p | all-pairs interval (m = " << r.among_all.size()
+         << ") | all-pairs p | verdict |\n|---|--:|:-:|--:|:-:|--:|:-:|\n";
+      for (const Comparison& c : r.vs_reference) {
+        double d = 0, lo = 0, hi = 0;
+        const Comparison* all = find_vs(r.among_all, c.a, r.reference, d, lo, hi);
         md << "| " << r.data.methods[c.a] << " | " << num(c.difference, 4) << " | [" << num(c.lower, 4) << ", "
-           << num(c.upper, 4) << "] | " << num(c.p_adjusted, 3) << " | " << verdict_word(r.verdict[c.a]) << " |\n";
+           << num(c.upper, 4) << "] | " << num(c.p_adjusted, 3) << " | ";
+        if (all) md << "[" << num(lo, 4) << ", " << num(hi, 4) << "] | " << num(all->p_adjusted, 3);
+        else md << "– | –";
+        md << " | " << verdict_word(r.verdict[c.a]) << " |\n";
+      }
     }
     std::size_t sig = 0;
     for (const Comparison& c : r.among_all) sig += c.significant;
