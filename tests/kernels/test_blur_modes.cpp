@@ -1,0 +1,121 @@
+// Design sections 3-5: what each blur mode must and must not change.
+#include <gtest/gtest.h>
+
+#include "render_helpers.h"
+
+namespace fdvr {
+namespace {
+
+using test::bit_identical;
+using test::render_scene;
+using test::render_volume;
+
+TEST(DofOff, ZeroApertureIsBitIdenticalToDofOffAndDoesNoKernelWork) {
+  for (const char* method : {"stochastic", "random", "stochastic-no-reflection", "full-kernel"}) {
+    test::Rendered off = render_scene(test::kSmallAngio, {"effects.dof=\"off\""});
+    test::Rendered phi0 = render_scene(test::kSmallAngio, {std::string("effects.dof=\"") + method + "\"", "lens.aperture_mm=0"});
+    EXPECT_TRUE(bit_identical(off.image, phi0.image)) << method;
+    EXPECT_EQ(off.stats.kernel_fetches, 0u);
+    EXPECT_EQ(phi0.stats.kernel_fetches, 0u) << method;
+    EXPECT_EQ(select_variant(phi0.params).name(), "full-focus");
+  }
+  test::Rendered dof = render_scene(test::kSmallAngio, {"effects.dof=\"stochastic\""});
+  EXPECT_GT(dof.stats.kernel_fetches, 0u) << "a real aperture does kernel work";
+}
+
+// Left third of the image sees only the near block, right third only the far block (see two_blocks()).
+bool in_near_only(int x, int y, int w, int h) { return x < w / 3 - 4 && y > h / 5 && y < 4 * h / 5; }
+bool in_far_only(int x, int y, int w, int h) { return x > 2 * w / 3 + 4 && y > h / 5 && y < 4 * h / 5; }
+
+TEST(Tfbb, SharpMaterialIsIdenticalToFullFocusWhereOnlyItIsSeen) {
+  Volume v = test::two_blocks();
+  test::Rendered full = render_volume(v, test::kTwoBlocksScene);
+  for (const char* method : {"stochastic", "full-kernel"}) {
+    // TFBB alone with the given method: DoF+TFBB with zero aperture.
+    test::Rendered tfbb = render_volume(v, test::kTwoBlocksScene,
+                                        {"effects.tfbb=true", "tf.blur.far=9", std::string("effects.dof=\"") + method + "\"",
+                                         "lens.aperture_mm=0"});
+    int same = 0, differ = 0;
+    for (int y = 0; y < full.image.height; ++y)
+      for (int x = 0; x < full.image.width; ++x) {
+        const Vec4 &a = full.image.at(x, y), &b = tfbb.image.at(x, y);
+        bool eq = a.x == b.x && a.y == b.y && a.z == b.z && a.w == b.w;
+        if (in_near_only(x, y, full.image.width, full.image.height)) {
+          ASSERT_TRUE(eq) << "near (blur 1) pixel " << x << "," << y;
+          ++same;
+        }
+        if (in_far_only(x, y, full.image.width, full.image.height) && !eq) ++differ;
+      }
+    EXPECT_GT(same, 100);
+    EXPECT_GT(differ, 0) << "the far material (blur 9) must look different";
+  }
+}
+
+TEST(DofTfbb, AllSharpMaterialsGiveExactlyTheDofImage) {
+  Volume v = test::two_blocks();
+  for (const char* method : {"stochastic", "random", "full-kernel"}) {
+    std::string m = std::string("effects.dof=\"") + method + "\"";
+    test::Rendered dof = render_volume(v, test::kTwoBlocksScene, {m});
+    test::Rendered both = render_volume(v, test::kTwoBlocksScene, {m, "effects.tfbb=true"});
+    EXPECT_TRUE(bit_identical(dof.image, both.image)) << method << ": a TFBB-sharp sample takes the DoF blur of its depth";
+  }
+}
+
+TEST(DofTfbb, TfbbBlurredSampleKeepsItsLevelWhateverTheLens) {
+  Volume v = test::two_blocks();
+  // Focus on the far block: DoF alone renders it sharp; with TFBB blur 8 it must stay at level 8, i.e. look
+  // exactly like TFBB alone there. Full kernel: no randomness, so the comparison is exact. TFBB alone is
+  // DoF+TFBB with zero aperture (the dispatcher then runs the TFBB-only variant).
+  const std::vector<std::string> common = {"effects.dof=\"full-kernel\"", "tf.blur.far=8", "lens.focus_mm=440"};
+  auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.begin(), common.begin(), common.end());
+    return render_volume(v, test::kTwoBlocksScene, extra);
+  };
+  test::Rendered both = with({"effects.tfbb=true"});
+  test::Rendered tfbb_only = with({"effects.tfbb=true", "lens.aperture_mm=0"});
+  test::Rendered dof_only = with({});
+  ASSERT_EQ(select_variant(tfbb_only.params).name(), "full-kernel+tfbb");
+  ASSERT_EQ(select_variant(both.params).name(), "full-kernel+dof+tfbb");
+  int checked = 0, dof_differs = 0;
+  for (int y = 0; y < both.image.height; ++y)
+    for (int x = 0; x < both.image.width; ++x) {
+      if (!in_far_only(x, y, both.image.width, both.image.height)) continue;
+      const Vec4 &a = both.image.at(x, y), &b = tfbb_only.image.at(x, y), &c = dof_only.image.at(x, y);
+      ASSERT_EQ(a.x, b.x) << x << "," << y;
+      ASSERT_EQ(a.y, b.y) << x << "," << y;
+      ASSERT_EQ(a.z, b.z) << x << "," << y;
+      if (a.x != c.x) ++dof_differs;
+      ++checked;
+    }
+  EXPECT_GT(checked, 100);
+  EXPECT_GT(dof_differs, checked / 2) << "DoF's focus must not override TFBB's blur";
+  // And the near block (TFBB-sharp, out of focus) takes its DoF blur: identical to DoF alone there.
+  for (int y = 0; y < both.image.height; ++y)
+    for (int x = 0; x < both.image.width; ++x)
+      if (in_near_only(x, y, both.image.width, both.image.height)) ASSERT_EQ(both.image.at(x, y).y, dof_only.image.at(x, y).y);
+}
+
+TEST(EdgeHighlighting, EmptySpaceColourOnlyShowsAtBlurredEdgesAndNeverAsFog) {
+  Volume v = test::two_blocks();
+  std::vector<std::string> dof = {"effects.dof=\"full-kernel\"", "lens.focus_mm=300"};
+  test::Rendered neutral = render_volume(v, test::kTwoBlocksScene, {dof[0], dof[1], "effects.edge=\"neutral\""});
+  test::Rendered dark = render_volume(v, test::kTwoBlocksScene, {dof[0], dof[1], "effects.edge=\"dark\""});
+  test::Rendered light = render_volume(v, test::kTwoBlocksScene, {dof[0], dof[1], "effects.edge=\"light\""});
+  EXPECT_GT(test::rmse(dark.image, light.image), 1e-3) << "blurred edges take the empty-space colour";
+  int bg = 0;
+  for (int y = 0; y < neutral.image.height; ++y)
+    for (int x = 0; x < neutral.image.width; ++x) {
+      // Rows far above and below the blocks see nothing: background there, whatever the edge colour.
+      if (y > 1 && y < neutral.image.height - 2) continue;
+      for (const test::Rendered* r : {&neutral, &dark, &light}) ASSERT_EQ(r->image.at(x, y).x, 0.f) << "fog at " << x << "," << y;
+      ++bg;
+    }
+  EXPECT_GT(bg, 0);
+  // Without blur the edge colour has no effect at all.
+  test::Rendered a = render_volume(v, test::kTwoBlocksScene, {"effects.edge=\"dark\""});
+  test::Rendered b = render_volume(v, test::kTwoBlocksScene, {"effects.edge=\"light\""});
+  EXPECT_TRUE(bit_identical(a.image, b.image));
+}
+
+}  // namespace
+}  // namespace fdvr

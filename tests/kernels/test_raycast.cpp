@@ -1,0 +1,144 @@
+// Design section 1: the full-focus ray caster against closed forms, and its invariants.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "kernels/raycast.h"
+#include "render_helpers.h"
+
+namespace fdvr {
+namespace {
+
+// A scene of the slab phantom (200 x 200 x 25 mm of value 1) with one white material of extinction sigma.
+std::string slab_scene(double sigma, double step_mm) {
+  std::ostringstream s;
+  s.precision(17);
+  double a0 = -std::expm1(-sigma);  // opacity per 1 mm reference step
+  s << "[volume]\nsource = \"phantom:slab\"\nphantom_size = 32\n"
+    << "[tf]\nunits = \"raw\"\nreference_step_mm = 1.0\n[[tf.material]]\nname = \"slab\"\ncolor = [1.0, 1.0, 1.0]\n"
+    << "opacity = [[0.5, " << a0 << "], [1.5, " << a0 << "]]\n"
+    << "[camera]\npitch = 60\nyaw = 15\nfov = 20\n"
+    << "[quality]\nwidth = 24\nheight = 24\nearly_termination = 1.0\njitter = true\nstep_mm = " << step_mm << "\n";
+  return s.str();
+}
+
+// Length of a ray inside an axis-aligned box, in double precision, independent of the renderer's code.
+double chord(Vec3 o, Vec3 d, Vec3 lo, Vec3 hi) {
+  double t0 = 0, t1 = 1e300;
+  for (int a = 0; a < 3; ++a) {
+    double inv = 1.0 / double(d[a]);
+    double ta = (double(lo[a]) - o[a]) * inv, tb = (double(hi[a]) - o[a]) * inv;
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  return t1 > t0 ? t1 - t0 : 0.0;
+}
+
+TEST(FullFocus, SlabTransmittanceMatchesTheClosedFormForStiffAndThinMedia) {
+  for (double sigma_step : {1e-3, 1e-2, 1e-1, 1.0, 10.0, 100.0, 1e3}) {
+    const double step = 0.5, sigma = sigma_step / step;
+    test::Rendered r = test::render_scene(slab_scene(sigma, step));
+    const Camera& c = r.params.camera;
+    // Slab extent: 32 x 32 x 4 voxels of 6.25 mm, cell-centred around the origin.
+    Vec3 lo{-100.f, -100.f, -12.5f}, hi{100.f, 100.f, 12.5f};
+    int checked = 0;
+    for (int y = 0; y < c.height; ++y)
+      for (int x = 0; x < c.width; ++x) {
+        Vec3 d = c.forward + c.right * ((x + 0.5f - 0.5f * c.width) * c.pixel_pitch) +
+                 c.up * ((0.5f * c.height - y - 0.5f) * c.pixel_pitch);
+        double L = chord(c.position, normalize(d), lo, hi);
+        if (L <= 0.0) continue;
+        double expected = 1.0 - std::exp(-sigma * L);
+        ASSERT_NEAR(r.image.at(x, y).x, expected, 1e-4) << "sigma*step=" << sigma_step << " pixel " << x << "," << y;
+        ++checked;
+      }
+    EXPECT_GT(checked, 100);
+  }
+}
+
+TEST(FullFocus, ConvergesAsTheStepShrinks) {
+  const std::string sphere = R"(
+[volume]
+source = "phantom:sphere"
+phantom_size = 48
+[tf]
+units = "raw"
+[[tf.material]]
+name = "ball"
+color = [0.9, 0.8, 0.7]
+opacity = [[0.0, 0.0], [1.0, 0.08]]
+[quality]
+width = 40
+height = 40
+jitter = false
+)";
+  test::Rendered ref = test::render_scene(sphere, {"quality.step_mm=0.05"});
+  double prev = 1e9;
+  for (double step : {4.0, 2.0, 1.0, 0.5}) {
+    test::Rendered r = test::render_scene(sphere, {"quality.step_mm=" + std::to_string(step)});
+    double e = test::rmse(r.image, ref.image);
+    EXPECT_LT(e, prev) << "step " << step;
+    prev = e;
+  }
+  EXPECT_LT(prev, 2e-3);
+}
+
+TEST(FullFocus, DeterministicAndFinite) {
+  test::Rendered a = test::render_scene(test::kSmallAngio, {"effects.shading=true"});
+  test::Rendered b = test::render_scene(test::kSmallAngio, {"effects.shading=true"});
+  EXPECT_TRUE(test::bit_identical(a.image, b.image));
+  EXPECT_TRUE(test::all_finite(a.image));
+  for (const Vec4& p : a.image.pixels) {
+    ASSERT_GE(p.x, 0.f);
+    ASSERT_LE(p.x, 1.f + 1e-6f);
+  }
+}
+
+TEST(FullFocus, CropBoxAndClipPlaneRemoveWhatIsInFront) {
+  test::Rendered full = test::render_scene(test::kSmallAngio);
+  test::Rendered cropped = test::render_scene(test::kSmallAngio, {"clip.crop_max=[0.5, 1.0, 1.0]"});
+  // Cropping half the volume away must change the image; a plane whose kept side lies beyond the volume keeps
+  // nothing at all.
+  EXPECT_GT(test::rmse(full.image, cropped.image), 0.01);
+  std::string plane = std::string(test::kSmallAngio) + "\n[[clip.plane]]\nnormal = [1.0, 0.0, 0.0]\npoint = [1e6, 0.0, 0.0]\n";
+  test::Rendered none = test::render_scene(plane);
+  for (const Vec4& p : none.image.pixels) ASSERT_EQ(p.x, 0.f) << "a plane beyond the volume keeps nothing";
+}
+
+TEST(KernelPoints, LieOnTheNeighbourPixelRaysAndReflectThroughTheSamplePoint) {
+  Camera c;
+  c.position = {10, -400, 30};
+  c.forward = normalize(Vec3{0.1f, 1.f, -0.05f});
+  c.right = normalize(cross(c.forward, Vec3{0, 0, 1}));
+  c.up = cross(c.right, c.forward);
+  c.width = 200;
+  c.height = 150;
+  c.pixel_pitch = 2.f * std::tan(0.3f) / 200.f;
+  auto pixel_dir = [&](float px, float py) {
+    return c.forward + c.right * ((px + 0.5f - 0.5f * c.width) * c.pixel_pitch) +
+           c.up * ((0.5f * c.height - py - 0.5f) * c.pixel_pitch);
+  };
+  const int x = 77, y = 41;
+  for (int n : {2, 3, 7, 30}) {
+    for (float Lp : {50.f, 400.f, 1234.f}) {
+      Vec3 A = c.position + pixel_dir(float(x), float(y)) * Lp;  // pixel_dir has unit forward component
+      Vec3 pr = c.right * (c.pixel_pitch * Lp), pu = c.up * (c.pixel_pitch * Lp);
+      float half = 0.5f * float(n - 1);
+      for (int e = 0; e < n * n; ++e) {
+        Vec3 off = kernel_offset(e, n, pr, pu);
+        Vec3 C = A + off, E = A - off;
+        Vec3 dn = pixel_dir(float(x) + float(e / n) - half, float(y) + float(e % n) - half);
+        Vec3 onray = c.position + dn * Lp;  // the neighbour ray at the same camera depth
+        ASSERT_LT(length(C - onray), 1e-3f * Lp) << "n=" << n << " e=" << e;
+        ASSERT_NEAR(dot(C - c.position, c.forward), Lp, 1e-3f * Lp) << "kernel plane parallel to the image plane";
+        Vec3 mid = (C + E) * 0.5f;
+        ASSERT_LT(length(mid - A), 1e-4f * Lp) << "E' is the point reflection of C' through A'";
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace fdvr

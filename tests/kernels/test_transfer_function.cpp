@@ -1,0 +1,57 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "kernels/raycast.h"
+#include "kernels/transfer_function.h"
+
+namespace fdvr {
+namespace {
+
+TEST(TransferFunction, OpacityPerReferenceStepBecomesExtinction) {
+  TransferFunction tf;
+  tf.reference_step_mm = 2.f;
+  tf.materials.push_back({"m", {1, 0, 0}, {{0.f, 0.5f}, {10.f, 0.5f}}, 3});
+  TransferTable t = bake(tf, 0.f, 10.f, 64);
+  // a0 = 0.5 per 2 mm: sigma = ln 2 / 2 per mm; a step of 2 mm gives back exactly 0.5, 1 mm gives 1 - sqrt(0.5).
+  Sample s2 = classify(t.view(), 5.f, 2.f), s1 = classify(t.view(), 5.f, 1.f);
+  EXPECT_NEAR(s2.a, 0.5f, 1e-6f);
+  EXPECT_NEAR(s1.a, 1.f - std::sqrt(0.5f), 1e-6f);
+  EXPECT_EQ(s1.blur, 3);
+}
+
+TEST(TransferFunction, OpaqueAndStiffStayInRange) {
+  TransferFunction tf;
+  tf.materials.push_back({"opaque", {1, 1, 1}, {{0.f, 1.f}, {1.f, 1.f}}, 1});
+  TransferTable t = bake(tf, 0.f, 1.f, 16);
+  for (float ds : {1e-6f, 1e-3f, 1.f, 1e3f, 1e6f}) {
+    Sample s = classify(t.view(), 0.5f, ds);
+    EXPECT_GE(s.a, 0.f);
+    EXPECT_LE(s.a, 1.f);
+    EXPECT_FALSE(std::isnan(s.a));
+  }
+  EXPECT_EQ(classify(t.view(), 0.5f, 1.f).a, 1.f);
+}
+
+TEST(TransferFunction, OverlapsCombineAsIndependentAbsorbersAndDominantBlurWins) {
+  TransferFunction tf;
+  tf.materials.push_back({"a", {1, 0, 0}, {{0.f, 0.2f}, {10.f, 0.2f}}, 4});
+  tf.materials.push_back({"b", {0, 0, 1}, {{0.f, 0.6f}, {10.f, 0.6f}}, 9});
+  TransferTable t = bake(tf, 0.f, 10.f, 32);
+  Sample s = classify(t.view(), 5.f, 1.f);
+  EXPECT_NEAR(s.a, 1.f - 0.8f * 0.4f, 1e-5f);
+  EXPECT_NEAR(s.c.x, 0.25f, 1e-5f);  // opacity-weighted colour: 0.2 red + 0.6 blue
+  EXPECT_NEAR(s.c.z, 0.75f, 1e-5f);
+  EXPECT_EQ(s.blur, 9);
+}
+
+TEST(TransferFunction, WindowLevelShiftMovesEveryControlPoint) {
+  TransferFunction tf;
+  tf.materials.push_back({"m", {1, 1, 1}, {{100.f, 0.f}, {200.f, 1.f}}, 1});
+  tf.level_shift = 50.f;
+  EXPECT_NEAR(material_opacity(tf, tf.materials[0], 200.f), 0.5f, 1e-6f);
+  EXPECT_EQ(material_opacity(tf, tf.materials[0], 140.f), 0.f);
+}
+
+}  // namespace
+}  // namespace fdvr
