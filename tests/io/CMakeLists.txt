@@ -1,5 +1,5 @@
 # test_io: volume loading (NIfTI, DICOM), resampling of tilted/unevenly spaced stacks, export, JSON.
-set(io_tests test_io_util.cpp test_dicom_resample.cpp test_volume_json.cpp)
+set(io_tests test_io_util.cpp test_dicom_resample.cpp test_volume_json.cpp test_format_support.cpp)
 if(FOCUSDVR_NIFTI)
   list(APPEND io_tests test_nifti_loader.cpp test_nifti_bad_input.cpp test_nifti_export.cpp)
 endif()
@@ -15,6 +15,8 @@ find_package(nlohmann_json QUIET)
 if(nlohmann_json_FOUND)
   target_link_libraries(test_io PRIVATE nlohmann_json::nlohmann_json)
 endif()
+target_compile_definitions(test_io PRIVATE FOCUSDVR_TEST_HAVE_NIFTI=$<BOOL:${FOCUSDVR_NIFTI}>
+                                          FOCUSDVR_TEST_HAVE_DICOM=$<BOOL:${FOCUSDVR_DICOM}>)
 if(FOCUSDVR_NIFTI)
   # The tests write hand-made headers with nifti1.h's struct and read gzip bytes themselves.
   target_link_libraries(test_io PRIVATE focusdvr_nifti)

@@ -1,6 +1,6 @@
 // Peer check: the tilted, unevenly spaced GE series loaded here against dcm2niix's tilt-corrected, evenly
-// spaced conversion (ge_Tilt_Eq_1.nii), compared in patient space: each sampled voxel of ours is mapped
-// through both affines into dcm2niix's grid and sampled trilinearly there.
+// spaced conversion (ge_Tilt_Eq_1.nii), compared in patient space: each sampled voxel of our export is
+// mapped through both affines into dcm2niix's grid and sampled trilinearly there.
 //
 // dcm2niix (v1.0.20220720 at least) writes that file with qform and sform both code 1 but different: the
 // qform is the tilt-corrected grid (in-plane axes of the slices, third axis on their normal, which is what
@@ -108,7 +108,16 @@ TEST(DicomVsDcm2niix, SameHounsfieldUnitsInPatientSpace) {
     }
     nifti_image_free(nim);
   }
-  const Volume ours = load_volume(test::dicom_series_dir());
+  // Ours as exported: the series through export_nifti and back, which must change nothing.
+  const Volume loaded = load_volume(test::dicom_series_dir());
+  export_nifti(loaded, tmp.file("ours.nii"));
+  const Volume ours = load_volume(tmp.file("ours.nii"));
+  ASSERT_TRUE(ours.voxels == loaded.voxels);
+  for (int r = 0; r < 3; ++r) {
+    EXPECT_NEAR(ours.index_to_patient.t[r], loaded.index_to_patient.t[r], 1e-4);
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(ours.index_to_patient.A.m[r][c], loaded.index_to_patient.A.m[r][c], 1e-6);
+  }
 
   // Geometry 1: both grids' axes. Ours runs along +rows, +columns, +normal; dcm2niix flips the row axis.
   const auto& A = ours.index_to_patient.A;
