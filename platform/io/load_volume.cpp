@@ -1,4 +1,5 @@
 // Chooses the loader from the path: a folder is a DICOM series, a .nii/.nii.gz/.hdr file is NIfTI.
+#include <cctype>
 #include <filesystem>
 
 #include "platform/error.h"

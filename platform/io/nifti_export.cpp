@@ -8,6 +8,7 @@
 #if FOCUSDVR_HAVE_NIFTI
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
