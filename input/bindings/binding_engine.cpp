@@ -75,11 +75,14 @@ void BindingEngine::on_event(const DeviceEvent& e, std::vector<ControlEvent>& ou
         } else if (e.kind != InputKind::Relative) { ++mismatched_; break; }
         if (delta == 0) break;
         double gain = 1.0;
-        if (b.acceleration > 0 && s.last_time != 0) {
+        double sign = delta < 0 ? -1.0 : 1.0;
+        if (b.acceleration > 0 && s.has_time && sign == s.last_sign) {
           double dt = (e.time_ns - s.last_time) * 1e-9;
-          if (dt > 0 && dt < 0.25) gain = std::min(b.max_gain, 1.0 + b.acceleration * std::fabs(delta) / std::max(dt, 1e-3));
+          if (dt >= 0 && dt < 0.25) gain = std::min(b.max_gain, 1.0 + b.acceleration * std::fabs(delta) / std::max(dt, 1e-3));
         }
+        s.has_time = true;
         s.last_time = e.time_ns;
+        s.last_sign = sign;
         double v = delta * b.sensitivity * gain * (b.invert ? -1.0 : 1.0);
         out.push_back(make(b, ControlChange::Relative, v, e.time_ns));
         break;

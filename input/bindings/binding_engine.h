@@ -1,6 +1,7 @@
 // Applies one device's bindings: normalized DeviceEvents in, fdvr::ControlEvents out.
 //   relative  delta * sensitivity * gain, gain = min(max_gain, 1 + acceleration * steps/s) (libinput-like:
-//             a slow turn is precise, a fast spin covers the range); invert flips the sign.
+//             a slow turn is precise, a fast spin covers the range; a reversal or a pause > 250 ms starts
+//             again at gain 1, so backing off an overshoot is precise); invert flips the sign.
 //   rate      the input is a deflection (3D mouse cap, shuttle ring): normalized to [-1, 1] around the
 //             centre of its range, deadzone removed and the rest rescaled to [0, 1], curve applied, then
 //             HELD until the next event and integrated over time: the control changes by
@@ -50,6 +51,8 @@ class BindingEngine {
     bool has_last = false;
     std::int64_t last_time = 0;
     bool pressed = false;
+    bool has_time = false;    // relative: last_time/last_sign are valid
+    double last_sign = 0;
   };
   void integrate(std::int64_t until_ns);
   void update_dominant();

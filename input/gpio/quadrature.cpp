@@ -25,7 +25,12 @@ void QuadratureDecoder::resync(int a, int b) {
 }
 
 int QuadratureDecoder::edge(int line, int level) {
-  (line == 0 ? a_ : b_) = level != 0;
+  return line == 0 ? sample(level, b_) : sample(a_, level);
+}
+
+int QuadratureDecoder::sample(int a, int b) {
+  a_ = a != 0;
+  b_ = b != 0;
   int s = (a_ << 1) | b_;
   int d = kDelta[state_][s];
   state_ = s;

@@ -22,7 +22,11 @@ class QuadratureDecoder {
   // Sets the level of line A (line 0) or B (line 1) to what the edge event reports; returns detents
   // completed by this edge (-1, 0 or +1).
   int edge(int line, int level);
-  // Re-reads both lines (after a burst or a resync): updates the state without counting.
+  // Both levels sampled at once (polling, or a re-read after a burst): the only way an impossible
+  // transition (both lines changed: an edge was lost) can be seen; it is counted, nothing is emitted and
+  // the decoder resynchronises on the new state.
+  int sample(int a, int b);
+  // Forgets the partial detent and takes (a, b) as the current state.
   void resync(int a, int b);
 
   std::uint64_t invalid_transitions() const { return invalid_; }
