@@ -50,3 +50,5 @@ target_link_libraries(focusdvr_input PUBLIC focusdvr_input_core
 add_executable(focusdvr-input-monitor tools/input_monitor.cpp)
 find_package(CLI11 QUIET)
 target_link_libraries(focusdvr-input-monitor PRIVATE focusdvr_input $<$<TARGET_EXISTS:CLI11::CLI11>:CLI11::CLI11>)
+# The live back ends' enumeration is used by --list.
+target_include_directories(focusdvr-input-monitor PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
