@@ -1,6 +1,9 @@
 // focusdvr-study-analyze: the thesis's analysis (5.3) of a reader study database or a trials.csv export.
 #include <CLI/CLI.hpp>
 
+#include <sys/stat.h>
+
+#include <cerrno>
 #include <cstdio>
 #include <iostream>
 
@@ -18,7 +21,9 @@ int main(int argc, char** argv) {
   std::string input, out_dir, study_name, family = "all", title, trial_type = "all";
   AnalysisOptions options;
   bool per_trial = false, no_plots = false, export_csv = false;
-  app.add_option("input", input, "study database (.db, SQLite) or a trials.csv export")->required();
+  app.add_option("input", input,
+                 "study database (.db, SQLite), a study file (.toml: its results database beside it) or a trials.csv export")
+      ->required();
   app.add_option("--out", out_dir, "folder for report.md, report.html, CSVs and plots/")->required();
   app.add_option("--study", study_name, "which study of the database (needed when it holds several)");
   app.add_option("--alpha", options.alpha, "significance level")->check(CLI::Range(1e-6, 0.5));
@@ -38,6 +43,15 @@ int main(int argc, char** argv) {
     options.family = family == "all" ? SummaryFamily::AllPairs : SummaryFamily::AgainstReference;
     options.run_gnuplot = !no_plots;
     std::vector<TrialRecord> trials;
+    if (input.size() > 5 && input.compare(input.size() - 5, 5, ".toml") == 0) {
+      // A study file: its results are in the database beside it, under the study's name.
+      const Study study = load_study(input);
+      const std::string db_path = default_database_path(input);
+      if (!is_sqlite_file(db_path))
+        throw fdvr::InputError(input + ": no results database " + db_path + " beside the study file (pass the database itself)");
+      if (study_name.empty()) study_name = study.name;
+      input = db_path;
+    }
     if (is_sqlite_file(input)) {
       StudyDb db(input, Durability::Normal);
       if (study_name.empty()) {
@@ -56,7 +70,8 @@ int main(int argc, char** argv) {
       trials = db.trials(study_name);
       if (export_csv) {
         // The export goes next to the report; make sure the folder exists first.
-        write_report(analyse({}, options), out_dir);
+        if (::mkdir(out_dir.c_str(), 0777) != 0 && errno != EEXIST)
+          throw fdvr::InputError(out_dir + ": cannot create the output folder");
         db.export_csv(out_dir);
       }
     } else {

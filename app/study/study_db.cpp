@@ -467,6 +467,13 @@ void StudyDb::export_csv(const std::string& dir) const {
   if (!tcsv.flush() || !ecsv.flush()) throw InputError(dir + ": writing the CSV export failed");
 }
 
+std::string default_database_path(const std::string& study_path) {
+  const std::string ext = ".toml";
+  if (study_path.size() > ext.size() && study_path.compare(study_path.size() - ext.size(), ext.size(), ext) == 0)
+    return study_path.substr(0, study_path.size() - ext.size()) + ".db";
+  return study_path + ".db";
+}
+
 bool is_sqlite_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   char header[16] = {};

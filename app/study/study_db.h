@@ -69,6 +69,10 @@ class StudyDb {
   std::string path_;
 };
 
+// Where a study's results go by default: beside the study file, ".toml" replaced by ".db"
+// (config/studies/demo.toml -> config/studies/demo.db). The kiosk and the analyser agree on it.
+std::string default_database_path(const std::string& study_path);
+
 // True if the file starts with the SQLite header.
 bool is_sqlite_file(const std::string& path);
 // Reads a trials.csv written by export_csv back.

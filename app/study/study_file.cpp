@@ -1,6 +1,11 @@
 #include "app/study/study_file.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <set>
@@ -275,16 +280,25 @@ void save_study_atomic(const Study& study, const std::string& path) {
   const std::string text = to_toml(study);
   parse_study(text, path + " (as written)");  // never write a file we could not read back
   const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(tmp + ": cannot write the study file");
-    out << text;
-    out.flush();
-    if (!out) throw InputError(tmp + ": writing the study file failed");
+  // Written, flushed to disk, then renamed: readers of `path` see the old file or the new one, never half.
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw InputError(tmp + ": cannot write the study file: " + std::strerror(errno));
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      ::close(fd);
+      std::remove(tmp.c_str());
+      throw InputError(tmp + ": writing the study file failed: " + std::strerror(errno));
+    }
+    done += std::size_t(n);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+  const bool synced = ::fsync(fd) == 0;
+  ::close(fd);
+  if (!synced || std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
-    throw InputError(path + ": cannot replace the study file");
+    throw InputError(path + ": cannot replace the study file: " + std::strerror(errno));
   }
 }
 

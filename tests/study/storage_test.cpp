@@ -243,6 +243,12 @@ TEST(StudyDb, KillDuringCommitRollsBackToTheLastWholeEvent) {
   sqlite3_finalize(st);
 }
 
+TEST(StudyDb, DefaultDatabaseSitsBesideTheStudyFile) {
+  EXPECT_EQ(default_database_path("config/studies/demo.toml"), "config/studies/demo.db");
+  EXPECT_EQ(default_database_path("study"), "study.db");
+  EXPECT_FALSE(is_sqlite_file(std::string(FOCUSDVR_SOURCE_DIR) + "/config/studies/demo.toml"));
+}
+
 TEST(StudyDb, CsvExportIsPseudonymizedAndReadsBack) {
   const Study s = scripted_study();
   const std::string path = temp_db("csv");
