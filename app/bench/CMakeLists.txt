@@ -1,0 +1,18 @@
+# focusdvr-bench: needs only C++ (and CUDA when the backend is built): no display, input or DICOM libraries.
+find_package(CLI11 QUIET CONFIG)
+find_package(nlohmann_json QUIET)
+
+# Image error metrics, a library of their own so the tests can check them against hand-computed values.
+add_library(focusdvr_bench_metrics STATIC metrics.cpp)
+target_include_directories(focusdvr_bench_metrics PUBLIC ${CMAKE_SOURCE_DIR})
+
+add_executable(focusdvr-bench bench_main.cpp bench_runner.cpp bench_report.cpp)
+target_link_libraries(focusdvr-bench PRIVATE focusdvr_bench_metrics focusdvr_scene focusdvr_image_io focusdvr_headers
+                                             OpenMP::OpenMP_CXX)
+target_compile_definitions(focusdvr-bench PRIVATE FOCUSDVR_BENCH_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes")
+if(TARGET CLI11::CLI11)
+  target_link_libraries(focusdvr-bench PRIVATE CLI11::CLI11)
+endif()
+if(TARGET nlohmann_json::nlohmann_json)
+  target_link_libraries(focusdvr-bench PRIVATE nlohmann_json::nlohmann_json)
+endif()

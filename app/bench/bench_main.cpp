@@ -1,0 +1,118 @@
+// focusdvr-bench: error against run time for every method of the renderer, on a matrix of scenes, image
+// sizes and backends, with the machine's own fetch-only ceiling measured in the same run.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+
+#include "bench_report.h"
+#include "bench_runner.h"
+#include "platform/error.h"
+
+namespace {
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream s(text);
+  for (std::string item; std::getline(s, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+fdvr::ImageSize parse_window(const std::string& text) {
+  if (text.empty() || text == "full") return {};
+  return fdvr::parse_size(text);
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"focusdvr-bench: error against run time per method, scene, image size and backend"};
+  fdvr::BenchOptions o;
+  o.scene_dir = FOCUSDVR_BENCH_SCENES;
+  std::string scenes = "phantom-thesis,ct-angio-avm,engine,bonsai,phantom-large";
+  std::string methods = "full-focus,stochastic,random,stochastic-no-reflection,full-kernel,progressive-stochastic";
+  std::string progressive = "1,2,4,8,16", sizes = "512x512,1920x1080", backends = "cpu,cuda";
+  std::string cpu_window = "full", gpu_window = "full";
+  bool quick = false, quiet = false;
+  app.add_option("--scenes", scenes, "comma-separated scene names (files in --scene-dir) or scene file paths");
+  app.add_option("--scene-dir", o.scene_dir, "folder of the bench's scene files");
+  app.add_option("--data", o.data_dir, "shared data folder that relative volume sources are resolved against");
+  app.add_option("--methods", methods, "comma-separated: full-focus, stochastic, random, stochastic-no-reflection, "
+                                       "full-kernel, progressive-stochastic");
+  app.add_option("--progressive", progressive, "frame counts k of progressive-stochastic, comma-separated");
+  app.add_option("--sizes", sizes, "comma-separated image sizes WIDTHxHEIGHT");
+  app.add_option("--backends", backends, "comma-separated: cpu, cuda (cuda is skipped with a note when absent)");
+  app.add_option("--repeats", o.repeats, "timed repeats per cell (the median is reported)")->check(CLI::Range(1, 1000));
+  app.add_option("--warmup", o.warmup, "untimed warm-up frames per cell")->check(CLI::Range(1, 100));
+  app.add_option("--gt-repeats", o.ground_truth_repeats, "timed repeats of the full-kernel ground truth")
+      ->check(CLI::Range(1, 100));
+  app.add_option("--cpu-window", cpu_window, "on the CPU render only the central WxH window of each image (or full)");
+  app.add_option("--gpu-window", gpu_window, "the same on the GPU");
+  app.add_option("--set", o.overrides, "override a key of every scene: dotted.key=value (repeatable)");
+  app.add_flag("--variant-overhead", o.variant_overhead, "also measure plain vs every feature on but inactive");
+  app.add_flag("--save-images", o.save_images, "write every method's image as PNG under OUT/images");
+  app.add_flag("--quick", quick, "a small matrix: 512x512, 3 repeats, k = 1,2,4,8, a 64x64 window on the CPU");
+  app.add_flag("--quiet", quiet, "no progress lines on stderr");
+  std::string out = "bench-report";
+  app.add_option("--out", out, "report folder (report.json, report.md, plots)");
+  CLI11_PARSE(app, argc, argv);
+
+  if (quick) {
+    if (app.count("--sizes") == 0) sizes = "512x512";
+    if (app.count("--repeats") == 0) o.repeats = 3;
+    if (app.count("--progressive") == 0) progressive = "1,2,4,8";
+    if (app.count("--cpu-window") == 0) cpu_window = "64x64";
+  }
+  o.verbose = !quiet;
+  o.out_dir = out;
+  o.scenes = split(scenes);
+  std::vector<int> ks;
+  for (const std::string& k : split(progressive)) {
+    try {
+      ks.push_back(std::stoi(k));
+    } catch (const std::exception&) {
+      throw fdvr::InputError("--progressive: \"" + k + "\" is not a frame count");
+    }
+  }
+  o.methods = fdvr::parse_methods(split(methods), ks);
+  for (const std::string& s : split(sizes)) o.sizes.push_back(fdvr::parse_size(s));
+  o.backends = split(backends);
+  for (const std::string& b : o.backends)
+    if (b != "cpu" && b != "cuda") throw fdvr::InputError("--backends: unknown backend \"" + b + "\" (cpu, cuda)");
+  o.cpu_window = parse_window(cpu_window);
+  o.gpu_window = parse_window(gpu_window);
+
+  fdvr::BenchReport report;
+  std::string cmd;
+  for (int i = 0; i < argc; ++i) cmd += (i ? " " : "") + std::string(i ? argv[i] : "focusdvr-bench");
+  fdvr::MachineInfo machine = fdvr::probe_machine();
+  report = fdvr::run_bench(o);
+  machine.devices = report.machine.devices;
+  report.machine = machine;
+  if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
+    char line[128] = {0};
+    if (std::fgets(line, sizeof line, f)) report.machine.load_after = std::string(line, std::strcspn(line, "\n"));
+    std::fclose(f);
+  }
+  report.command_line = cmd;
+  if (o.cpu_window.width > 0)
+    report.notes.push_back("CPU cells render the central " + cpu_window + " window of each image (2-core budget; "
+                           "the full kernel costs up to n_max^2 fetches per step)");
+  int plots = fdvr::write_report(report, o.out_dir);
+  std::fprintf(stderr, "focusdvr-bench: %zu cells, %d plots, report in %s\n", report.cells.size(), plots, out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const fdvr::InputError& e) {
+    std::fprintf(stderr, "focusdvr-bench: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "focusdvr-bench: error: %s\n", e.what());
+    return 1;
+  }
+}
