@@ -130,6 +130,15 @@ FDVR_HD FDVR_INLINE Sample sample_at(const RenderParams& p, const Sampler& vol, 
   return s;
 }
 
+// Offset from the sample point A' to kernel element e (0..n^2-1) of an n x n kernel (eq. 3.4): element (i, j) =
+// (e / n, e % n) lies on the ray of pixel (x + i - (n-1)/2, y + j - (n-1)/2) where it crosses the plane through A'
+// parallel to the image plane. `pr`/`pu` are one pixel of offset along the image's right/up axes at A's depth.
+// The central reflection E' of C' = A' + offset is A' - offset.
+FDVR_HD FDVR_INLINE Vec3 kernel_offset(int e, int n, Vec3 pr, Vec3 pu) {
+  float half = 0.5f * float(n - 1);
+  return pr * (float(e / n) - half) + pu * (half - float(e % n));
+}
+
 template <class Sampler, KernelSampling K, bool Dof, bool Tfbb, bool Shade, bool CountStats>
 FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferTableView& tf,
                       const SamplingTables& tabs, int px, int py, RayCounters& cnt) {
@@ -169,14 +178,13 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
         else if constexpr (Dof) n = dof_blur_level(p.lens, Lp);
         else n = centre.blur > p.lens.n_max ? p.lens.n_max : centre.blur;
         if (n > 1) {
-          float half = 0.5f * float(n - 1);
           Vec3 pr = kr * Lp, pu = ku * Lp;  // one pixel of lateral offset at this depth
           if constexpr (K == KernelSampling::FullKernel) {
             Vec3 csum{0, 0, 0};
             float asum = 0.f;
             for (int j = 0; j < n; ++j)
               for (int i = 0; i < n; ++i) {
-                Vec3 xk = x + pr * (float(i) - half) + pu * (float(j) - half);
+                Vec3 xk = x + kernel_offset(i * n + j, n, pr, pu);
                 if constexpr (CountStats) ++cnt.kernel_fetches;
                 Sample sk = sample_at<Sampler, Shade, CountStats>(p, vol, tf, xk, ds, cnt);
                 csum = csum + sk.c;
@@ -189,7 +197,7 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
             int e;
             if constexpr (K == KernelSampling::Random) e = int(rng.next() % uint32_t(n * n));
             else e = window.next(n, rng, tabs);
-            Vec3 off = pr * (float(e / n) - half) + pu * (float(e % n) - half);
+            Vec3 off = kernel_offset(e, n, pr, pu);
             if constexpr (CountStats) ++cnt.kernel_fetches;
             Sample s1 = sample_at<Sampler, Shade, CountStats>(p, vol, tf, x + off, ds, cnt);
             if constexpr (K == KernelSampling::StochasticNoReflection) {

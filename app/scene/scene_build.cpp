@@ -130,9 +130,11 @@ RenderParams build_render_params(const Scene& s, const Volume& v) {
 
   Vec3 corners[8];
   volume_corners(v, corners);
-  float diag = 0.f, far_depth = 0.f;
+  float diag = 0.f, near_depth = 3e38f, far_depth = 0.f;
   for (int i = 0; i < 8; ++i) {
-    far_depth = std::max(far_depth, dot(corners[i] - p.camera.position, p.camera.forward));
+    float depth = dot(corners[i] - p.camera.position, p.camera.forward);
+    near_depth = std::min(near_depth, depth);
+    far_depth = std::max(far_depth, depth);
     for (int j = i + 1; j < 8; ++j) diag = std::max(diag, length(corners[i] - corners[j]));
   }
   p.step_mm = s.quality.samples_per_ray > 0 ? diag / float(s.quality.samples_per_ray) : s.quality.step_mm;
@@ -145,8 +147,13 @@ RenderParams build_render_params(const Scene& s, const Volume& v) {
   p.max_steps = int(std::min(1.0e8, 4.0 * double(diag) / double(p.step_mm) + 16.0));
 
   if (p.dof && p.lens.aperture_mm > 0.f) {
-    // Design section 4: rays within half the largest kernel diagonal of the volume's footprint must still be cast.
-    const float margin_px = float(p.lens.n_max) * 1.41421356f * 0.5f + 1.f;
+    // Design section 4: rays within half the largest kernel diagonal of the volume's footprint must still be
+    // cast, or blurred edges are cut. The largest kernel that really occurs is at the volume's nearest or farthest
+    // depth (the CoC grows monotonically away from the focus band), so the margin uses that, not n_max.
+    int n_eff = std::max(dof_blur_level(p.lens, near_depth), dof_blur_level(p.lens, far_depth));
+    if (s.effects.tfbb)
+      for (const Material& m : s.tf.materials) n_eff = std::max(n_eff, std::min(m.blur, p.lens.n_max));
+    const float margin_px = float(n_eff) * 1.41421356f * 0.5f + 1.f;
     const float margin_mm = margin_px * p.camera.pixel_pitch * std::max(far_depth, 1.f);
     Vec3 sp = v.spacing();
     p.blur_margin_index = margin_mm / std::max(1e-6f, std::min(sp.x, std::min(sp.y, sp.z)));

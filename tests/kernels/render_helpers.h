@@ -101,9 +101,9 @@ inline Rendered render_volume(const Volume& v, const std::string& scene_text,
   return r;
 }
 
-// Two blocks at known depths seen from the front (camera at -y): "near" (value -1, patient x < -10 mm,
-// y in [-50, -30]) and "far" (value 2, x > 10 mm, y in [30, 50]); background 0 belongs to no material, and the
-// values are chosen so partial-volume edges of one block never pass through the other's value range.
+// Two textured blocks at known depths seen from the front (camera at -y): "near" (values -1 +- 0.4, patient
+// x < -10 mm, y in [-50, -30]) and "far" (values 2 +- 0.4, x > 10 mm, y in [30, 50]); background 0 belongs to no
+// material, and the values are chosen so partial-volume edges of one block never pass through the other's range.
 inline Volume two_blocks() {
   Volume v;
   v.dims = {64, 64, 48};
@@ -117,8 +117,10 @@ inline Volume two_blocks() {
       for (int i = 0; i < v.dims.x; ++i) {
         Vec3 p = v.index_to_patient.point({float(i), float(j), float(k)});
         if (std::fabs(p.z) > 30.f) continue;
-        if (p.x > -56 && p.x < -10 && p.y > -50 && p.y < -30) v.voxels[v.index(i, j, k)] = -1.f;
-        if (p.x > 10 && p.x < 56 && p.y > 30 && p.y < 50) v.voxels[v.index(i, j, k)] = 2.f;
+        // A texture inside each block, so blurring its interior changes the image.
+        float texture = 0.4f * std::sin(p.x * 0.8f) * std::cos(p.z * 0.6f);
+        if (p.x > -56 && p.x < -10 && p.y > -50 && p.y < -30) v.voxels[v.index(i, j, k)] = -1.f + texture;
+        if (p.x > 10 && p.x < 56 && p.y > 30 && p.y < 50) v.voxels[v.index(i, j, k)] = 2.f + texture;
       }
   return v;
 }
@@ -129,17 +131,17 @@ units = "raw"
 [[tf.material]]
 name = "near"
 color = [0.2, 0.9, 0.3]
-opacity = [[-1.5, 0.25], [-0.5, 0.25]]
+opacity = [[-1.5, 0.5], [-0.5, 0.02]]
 [[tf.material]]
 name = "far"
 color = [0.9, 0.3, 0.2]
-opacity = [[1.5, 0.25], [2.5, 0.25]]
+opacity = [[1.5, 0.02], [2.5, 0.5]]
 [camera]
-distance = 400
+distance = 250
 fov = 30
 [lens]
 aperture_mm = 30
-focus_mm = 360
+focus_mm = 250
 [quality]
 width = 72
 height = 48

@@ -23,9 +23,11 @@ TEST(DofOff, ZeroApertureIsBitIdenticalToDofOffAndDoesNoKernelWork) {
   EXPECT_GT(dof.stats.kernel_fetches, 0u) << "a real aperture does kernel work";
 }
 
-// Left third of the image sees only the near block, right third only the far block (see two_blocks()).
-bool in_near_only(int x, int y, int w, int h) { return x < w / 3 - 4 && y > h / 5 && y < 4 * h / 5; }
-bool in_far_only(int x, int y, int w, int h) { return x > 2 * w / 3 + 4 && y > h / 5 && y < 4 * h / 5; }
+// With the camera 250 mm in front of the origin (fov 30, 72 x 48 pixels), the near block (depth 200-220 mm,
+// about 1.5 mm per pixel) covers columns 0-29 and the far block (depth 280-300 mm, about 2.1 mm per pixel) columns
+// 41-63; these windows keep a margin of several pixels inside each footprint.
+bool in_near_only(int x, int y, int, int h) { return x >= 4 && x <= 22 && y >= h / 4 && y <= 3 * h / 4; }
+bool in_far_only(int x, int y, int, int h) { return x >= 46 && x <= 59 && y >= h / 4 && y <= 3 * h / 4; }
 
 TEST(Tfbb, SharpMaterialIsIdenticalToFullFocusWhereOnlyItIsSeen) {
   Volume v = test::two_blocks();
@@ -46,7 +48,7 @@ TEST(Tfbb, SharpMaterialIsIdenticalToFullFocusWhereOnlyItIsSeen) {
         }
         if (in_far_only(x, y, full.image.width, full.image.height) && !eq) ++differ;
       }
-    EXPECT_GT(same, 100);
+    EXPECT_GT(same, 80);
     EXPECT_GT(differ, 0) << "the far material (blur 9) must look different";
   }
 }
@@ -66,7 +68,7 @@ TEST(DofTfbb, TfbbBlurredSampleKeepsItsLevelWhateverTheLens) {
   // Focus on the far block: DoF alone renders it sharp; with TFBB blur 8 it must stay at level 8, i.e. look
   // exactly like TFBB alone there. Full kernel: no randomness, so the comparison is exact. TFBB alone is
   // DoF+TFBB with zero aperture (the dispatcher then runs the TFBB-only variant).
-  const std::vector<std::string> common = {"effects.dof=\"full-kernel\"", "tf.blur.far=8", "lens.focus_mm=440"};
+  const std::vector<std::string> common = {"effects.dof=\"full-kernel\"", "tf.blur.far=8", "lens.focus_mm=290"};
   auto with = [&](std::vector<std::string> extra) {
     extra.insert(extra.begin(), common.begin(), common.end());
     return render_volume(v, test::kTwoBlocksScene, extra);
@@ -87,7 +89,7 @@ TEST(DofTfbb, TfbbBlurredSampleKeepsItsLevelWhateverTheLens) {
       if (a.x != c.x) ++dof_differs;
       ++checked;
     }
-  EXPECT_GT(checked, 100);
+  EXPECT_GT(checked, 80);
   EXPECT_GT(dof_differs, checked / 2) << "DoF's focus must not override TFBB's blur";
   // And the near block (TFBB-sharp, out of focus) takes its DoF blur: identical to DoF alone there.
   for (int y = 0; y < both.image.height; ++y)
@@ -97,7 +99,7 @@ TEST(DofTfbb, TfbbBlurredSampleKeepsItsLevelWhateverTheLens) {
 
 TEST(EdgeHighlighting, EmptySpaceColourOnlyShowsAtBlurredEdgesAndNeverAsFog) {
   Volume v = test::two_blocks();
-  std::vector<std::string> dof = {"effects.dof=\"full-kernel\"", "lens.focus_mm=300"};
+  std::vector<std::string> dof = {"effects.dof=\"full-kernel\"", "lens.focus_mm=210"};
   test::Rendered neutral = render_volume(v, test::kTwoBlocksScene, {dof[0], dof[1], "effects.edge=\"neutral\""});
   test::Rendered dark = render_volume(v, test::kTwoBlocksScene, {dof[0], dof[1], "effects.edge=\"dark\""});
   test::Rendered light = render_volume(v, test::kTwoBlocksScene, {dof[0], dof[1], "effects.edge=\"light\""});

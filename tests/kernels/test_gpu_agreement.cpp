@@ -1,0 +1,75 @@
+// CPU and CUDA render the same image for the same scene and seeds. Runs where a CUDA device is present (the
+// device machine); skips with the reason elsewhere (CI has no GPU).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "render_helpers.h"
+
+namespace fdvr {
+namespace {
+
+struct Diff {
+  double mean[3], max[3];
+};
+
+Diff compare(const Image& a, const Image& b) {
+  Diff d{};
+  for (size_t i = 0; i < a.pixels.size(); ++i) {
+    const float pa[3] = {a.pixels[i].x, a.pixels[i].y, a.pixels[i].z};
+    const float pb[3] = {b.pixels[i].x, b.pixels[i].y, b.pixels[i].z};
+    for (int c = 0; c < 3; ++c) {
+      double e = std::fabs(double(pa[c]) - double(pb[c]));
+      d.mean[c] += e;
+      d.max[c] = std::max(d.max[c], e);
+    }
+  }
+  for (double& m : d.mean) m /= double(a.pixels.size());
+  return d;
+}
+
+void require_cuda() {
+  std::string why;
+  if (!cuda_backend_available(&why)) GTEST_SKIP() << "no CUDA backend: " << why;
+}
+
+// The 3D texture's trilinear weights have 8 fractional bits (CUDA programming guide, texture fetching), so
+// GPU samples differ from the CPU's exact trilinear by up to 1/256 of a voxel step in value. Through a TF ramp
+// that moves opacity; the tolerances below are stated for that and were measured on the device.
+constexpr double kMeanTolerance = 2e-3, kMaxTolerance = 0.08;
+
+void expect_agree(const char* name, const std::string& scene, const std::vector<std::string>& o) {
+  test::Rendered cpu = test::render_scene(scene, o, Backend::Cpu);
+  test::Rendered gpu = test::render_scene(scene, o, Backend::Cuda);
+  ASSERT_TRUE(test::all_finite(gpu.image));
+  Diff d = compare(cpu.image, gpu.image);
+  std::printf("[cpu-vs-cuda] %-28s mean |diff| r,g,b = %.2e %.2e %.2e   max = %.3f %.3f %.3f\n", name, d.mean[0],
+              d.mean[1], d.mean[2], d.max[0], d.max[1], d.max[2]);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_LT(d.mean[c], kMeanTolerance) << name << " channel " << c;
+    EXPECT_LT(d.max[c], kMaxTolerance) << name << " channel " << c;
+  }
+}
+
+TEST(CpuVsCuda, FullFocusAndEveryBlurMode) {
+  require_cuda();
+  const std::string s = test::kSmallAngio;
+  expect_agree("full focus", s, {"quality.width=128", "quality.height=128"});
+  expect_agree("full focus + shading", s, {"quality.width=128", "quality.height=128", "effects.shading=true"});
+  for (const char* m : {"stochastic", "random", "stochastic-no-reflection", "full-kernel"})
+    expect_agree(m, s, {"quality.width=96", "quality.height=96", std::string("effects.dof=\"") + m + "\""});
+  expect_agree("dof+tfbb+fbcc", s, {"quality.width=96", "quality.height=96", "effects.dof=\"stochastic\"",
+                                    "effects.tfbb=true", "tf.blur.bone=6", "effects.fbcc=\"discrete-red-blue\""});
+}
+
+TEST(CpuVsCuda, ProgressiveFramesAgree) {
+  require_cuda();
+  std::vector<std::string> o = {"quality.width=96", "quality.height=96", "effects.dof=\"stochastic\""};
+  Image cpu = test::render_scene(test::kSmallAngio, o, Backend::Cpu, 8).image;
+  Image gpu = test::render_scene(test::kSmallAngio, o, Backend::Cuda, 8).image;
+  Diff d = compare(cpu, gpu);
+  for (int c = 0; c < 3; ++c) EXPECT_LT(d.mean[c], kMeanTolerance);
+}
+
+}  // namespace
+}  // namespace fdvr
