@@ -1,0 +1,53 @@
+# focusdvr: the kiosk program. focusdvr_kiosk_core is the testable part (controls, scripts, config, state,
+# adaptive quality, focus tools); focusdvr_kiosk adds the loop, HUD and display.
+if(NOT FOCUSDVR_KIOSK)
+  return()
+endif()
+find_package(CLI11 QUIET CONFIG)
+find_package(nlohmann_json QUIET)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FDVR_IMGUI REQUIRED IMPORTED_TARGET imgui)
+pkg_check_modules(FDVR_SYSTEMD QUIET IMPORTED_TARGET libsystemd)
+
+add_library(focusdvr_kiosk_core STATIC
+  controls.cpp script.cpp kiosk_config.cpp state_file.cpp adaptive_quality.cpp focus_tools.cpp view_state.cpp
+  keyboard_mouse.cpp platform_report.cpp)
+target_include_directories(focusdvr_kiosk_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(focusdvr_kiosk_core PUBLIC focusdvr_scene focusdvr_kms_select focusdvr_headers)
+
+# Debian's libimgui-dev ships the backends' sources as examples; the HUD needs only the OpenGL 3 (ES 3) one.
+find_file(FDVR_IMGUI_GL3_BACKEND imgui_impl_opengl3.cpp
+  PATHS /usr/share/doc/libimgui-dev/examples/backends ${FDVR_IMGUI_INCLUDE_DIRS}/backends NO_DEFAULT_PATH)
+if(NOT FDVR_IMGUI_GL3_BACKEND)
+  message(FATAL_ERROR "imgui_impl_opengl3.cpp not found (libimgui-dev ships it under /usr/share/doc/libimgui-dev)")
+endif()
+add_library(focusdvr_imgui_gles3 STATIC ${FDVR_IMGUI_GL3_BACKEND})
+target_compile_definitions(focusdvr_imgui_gles3 PUBLIC IMGUI_IMPL_OPENGL_ES3)
+target_include_directories(focusdvr_imgui_gles3 SYSTEM PUBLIC ${FDVR_IMGUI_INCLUDE_DIRS})
+find_path(FDVR_IMGUI_BACKEND_HEADERS imgui_impl_opengl3.h PATH_SUFFIXES imgui/backends)
+target_include_directories(focusdvr_imgui_gles3 SYSTEM PRIVATE ${FDVR_IMGUI_BACKEND_HEADERS})
+target_link_libraries(focusdvr_imgui_gles3 PUBLIC PkgConfig::FDVR_IMGUI PkgConfig::FDVR_EGL)
+target_compile_options(focusdvr_imgui_gles3 PRIVATE -w)
+
+add_executable(focusdvr main.cpp kiosk_app.cpp hud.cpp)
+target_link_libraries(focusdvr PRIVATE focusdvr_kiosk_core focusdvr_display focusdvr_image_io focusdvr_imgui_gles3)
+foreach(dep CLI11::CLI11 nlohmann_json::nlohmann_json)
+  if(TARGET ${dep})
+    target_link_libraries(focusdvr PRIVATE ${dep})
+  endif()
+endforeach()
+if(FDVR_SYSTEMD_FOUND)
+  target_link_libraries(focusdvr PRIVATE PkgConfig::FDVR_SYSTEMD)
+  target_compile_definitions(focusdvr PRIVATE FOCUSDVR_HAVE_SYSTEMD=1)
+endif()
+if(TARGET focusdvr_input)
+  target_link_libraries(focusdvr PRIVATE focusdvr_input)
+  target_compile_definitions(focusdvr PRIVATE FOCUSDVR_HAVE_INPUT=1)
+endif()
+if(FOCUSDVR_CUDA)
+  add_library(focusdvr_cuda_present STATIC cuda_present.cu)
+  target_include_directories(focusdvr_cuda_present PRIVATE ${CMAKE_SOURCE_DIR})
+  target_compile_definitions(focusdvr_cuda_present PUBLIC FOCUSDVR_HAVE_CUDA=1)
+  target_link_libraries(focusdvr_cuda_present PUBLIC CUDA::cudart_static PkgConfig::FDVR_EGL)
+  target_link_libraries(focusdvr PRIVATE focusdvr_cuda_present)
+endif()

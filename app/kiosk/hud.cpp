@@ -1,0 +1,122 @@
+#include "hud.h"
+
+#include <imgui.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <GLES3/gl3.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+
+namespace fdvr {
+
+namespace {
+
+const char* kFallbackFonts[] = {"/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+                                "/usr/share/fonts/TTF/DejaVuSans.ttf"};
+
+bool readable(const std::string& p) { return std::ifstream(p).good(); }
+
+// The depth gauge: the volume's depth range as a bar, the in-focus band over it, the focus as a line.
+void depth_gauge(const HudModel& m, float width, float height) {
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 p = ImGui::GetCursorScreenPos();
+  const double lo = m.depth_near_mm, hi = std::max(m.depth_far_mm, lo + 1e-3);
+  // Show a little beyond the volume so a focus outside it is still visible at the ends.
+  const double pad = 0.15 * (hi - lo), a = lo - pad, b = hi + pad;
+  auto x_of = [&](double d) { return p.x + float(std::clamp((d - a) / (b - a), 0.0, 1.0)) * width; };
+  dl->AddRectFilled(p, ImVec2(p.x + width, p.y + height), IM_COL32(40, 40, 40, 220));
+  dl->AddRectFilled(ImVec2(x_of(lo), p.y + height * 0.25f), ImVec2(x_of(hi), p.y + height * 0.75f), IM_COL32(110, 110, 120, 255));
+  const float b0 = x_of(m.focus_mm - m.half_range_mm), b1 = x_of(m.focus_mm + m.half_range_mm);
+  dl->AddRectFilled(ImVec2(b0, p.y), ImVec2(std::max(b1, b0 + 2.f), p.y + height), IM_COL32(80, 200, 120, 150));
+  const float fx = x_of(m.focus_mm);
+  dl->AddLine(ImVec2(fx, p.y - 2), ImVec2(fx, p.y + height + 2), IM_COL32(255, 230, 60, 255), 3.f);
+  ImGui::Dummy(ImVec2(width, height));
+  ImGui::Text("near %.0f   far %.0f mm", lo, hi);
+}
+
+}  // namespace
+
+Hud::Hud(double font_px, const std::string& font_file) : font_px_(font_px) {
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;  // a kiosk keeps no UI layout file
+  std::string font = font_file;
+  if (font.empty())
+    for (const char* f : kFallbackFonts)
+      if (readable(f)) {
+        font = f;
+        break;
+      }
+  if (!font.empty() && readable(font)) {
+    io.Fonts->AddFontFromFileTTF(font.c_str(), float(font_px));
+  } else {
+    ImFontConfig cfg;
+    cfg.SizePixels = float(font_px);  // the built-in bitmap font, scaled
+    io.Fonts->AddFontDefault(&cfg);
+  }
+  ImGui::StyleColorsDark();
+  ImGuiStyle& st = ImGui::GetStyle();
+  st.WindowRounding = 6.f;
+  st.WindowPadding = ImVec2(float(font_px) * 0.5f, float(font_px) * 0.4f);
+  ImGui_ImplOpenGL3_Init("#version 300 es");
+}
+
+Hud::~Hud() {
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui::DestroyContext();
+}
+
+void Hud::draw(const HudModel& m, int w, int h, double dt_s) {
+  ImGuiIO& io = ImGui::GetIO();
+  io.DisplaySize = ImVec2(float(w), float(h));
+  io.DeltaTime = float(std::max(dt_s, 1e-4));
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui::NewFrame();
+  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                                 ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
+                                 ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoInputs;
+  const float margin = float(font_px_) * 0.5f;
+  ImGui::SetNextWindowBgAlpha(0.6f);
+  ImGui::SetNextWindowPos(ImVec2(margin, margin));
+  ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(float(w) * 0.45f, float(h) - 2 * margin));
+  ImGui::Begin("lens", nullptr, flags);
+  ImGui::Text("Focus %.1f mm%s%s", m.focus_mm, m.focus_locked ? "  [LOCK]" : "", m.sweeping ? "  [SWEEP]" : "");
+  ImGui::Text("Aperture %.1f mm   band +/-%.1f mm", m.aperture_mm, m.half_range_mm);
+  depth_gauge(m, std::max(200.f, float(font_px_) * 14.f), float(font_px_) * 0.9f);
+  ImGui::Separator();
+  ImGui::Text("TFBB materials (blur n)%s", m.preset.empty() ? "" : "");
+  for (const HudMaterial& mat : m.materials)
+    ImGui::TextColored(mat.selected ? ImVec4(1, 0.9f, 0.3f, 1) : ImVec4(0.9f, 0.9f, 0.9f, 1), "%s %-14s n=%d",
+                       mat.selected ? ">" : " ", mat.name.c_str(), mat.blur);
+  ImGui::Text("Preset: %s", m.preset.c_str());
+  ImGui::Text("FBCC: %s  cs=%.2f", m.fbcc_mode.c_str(), m.fbcc_strength);
+  ImGui::Text("Edge: %s", m.edge.c_str());
+  ImGui::End();
+
+  ImGui::SetNextWindowBgAlpha(0.6f);
+  ImGui::SetNextWindowPos(ImVec2(float(w) - margin, margin), ImGuiCond_Always, ImVec2(1.f, 0.f));
+  ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(float(w) * 0.45f, float(h) - 2 * margin));
+  ImGui::Begin("frame", nullptr, flags);
+  ImGui::Text("%.1f ms/frame (render %.1f)", m.frame_ms, m.render_ms);
+  ImGui::Text("%dx%d  scale %.2f  step x%.1f", m.image_w, m.image_h, m.scale, m.step_factor);
+  ImGui::Text("%s", m.state.c_str());
+  ImGui::Text("yaw %.0f  pitch %.0f  roll %.0f  zoom %.2f", m.yaw, m.pitch, m.roll, m.zoom);
+  ImGui::Text("%s", m.backend.c_str());
+  for (const HudDevice& d : m.devices) ImGui::Text("%s: %s", d.name.c_str(), d.state.c_str());
+  ImGui::End();
+
+  if (!m.message.empty()) {
+    ImGui::SetNextWindowBgAlpha(0.6f);
+    ImGui::SetNextWindowPos(ImVec2(float(w) * 0.5f, float(h) - margin), ImGuiCond_Always, ImVec2(0.5f, 1.f));
+    ImGui::Begin("message", nullptr, flags);
+    ImGui::Text("%s", m.message.c_str());
+    ImGui::End();
+  }
+  ImGui::Render();
+  glViewport(0, 0, w, h);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+}
+
+}  // namespace fdvr

@@ -1,0 +1,53 @@
+// The heads-up display: Dear ImGui drawn over the presented image through its OpenGL ES 3 backend. Read-only
+// (the controls change values; the HUD shows them): lens values with units, the depth gauge, TFBB
+// materials and their blur, FBCC, devices, frame timing. Large type; hidden with hud.toggle. It is drawn
+// after the image is presented into the framebuffer and never enters the rendered image, so snapshots and
+// saved frames never contain it (only a framebuffer screenshot asked for with --screenshot does).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace fdvr {
+
+struct HudMaterial {
+  std::string name;
+  int blur = 1;
+  bool selected = false;
+};
+
+struct HudDevice {
+  std::string name, state;
+};
+
+struct HudModel {
+  double focus_mm = 0, aperture_mm = 0, half_range_mm = 0;
+  double depth_near_mm = 0, depth_far_mm = 1;  // the volume's depth range in the current view
+  bool focus_locked = false, sweeping = false;
+  double yaw = 0, pitch = 0, roll = 0, zoom = 0;
+  std::vector<HudMaterial> materials;
+  std::string fbcc_mode, edge, preset;
+  double fbcc_strength = 1;
+  std::vector<HudDevice> devices;
+  std::string backend;       // "cpu" / "cuda: device"
+  std::string state;         // moving / refining n/N / converged (idle) / demo
+  double frame_ms = 0, render_ms = 0, scale = 1, step_factor = 1;
+  int accumulated = 0, refine_frames = 0;
+  int image_w = 0, image_h = 0;
+  std::string message;       // last snapshot or pick result, shown for a few seconds
+};
+
+class Hud {
+ public:
+  Hud(double font_px, const std::string& font_file);
+  ~Hud();
+  Hud(const Hud&) = delete;
+  Hud& operator=(const Hud&) = delete;
+  // Draws into the bound framebuffer of size w x h.
+  void draw(const HudModel& model, int w, int h, double dt_s);
+
+ private:
+  double font_px_;
+};
+
+}  // namespace fdvr

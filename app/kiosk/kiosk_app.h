@@ -1,0 +1,34 @@
+// The kiosk's main loop, one data flow per frame:
+//   controls (keyboard/mouse, input hub, script, demo) -> ControlRegistry -> KioskView -> Scene ->
+//   RenderParams -> Renderer -> GlPresenter (+ HUD) -> Display::present
+// While the controls move, AdaptiveQuality picks the internal resolution and step; when still, frames
+// accumulate (progressive refinement) up to the refine count, then the loop blocks on input with no GPU work.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "kiosk_config.h"
+
+namespace fdvr {
+
+struct KioskOptions {
+  KioskConfig config;
+  std::string config_path;             // for SIGHUP reloads; empty: none
+  std::vector<std::string> scene_overrides;  // --set dotted.key=value
+  std::string script_path;
+  std::vector<std::string> replay_paths;
+  std::string dump_state_path;         // JSON of the final controls and timings
+  std::string frames_out_dir;          // every presented frame's rendered image (no HUD)
+  std::string screenshot_path;         // the final framebuffer, HUD included (asked for explicitly)
+  std::string study_path;              // study mode hook
+  long max_frames = 0;                 // 0: no limit
+  bool keep_running = false;           // headless: do not exit after converging
+  bool display_given = false;          // --display was on the command line
+};
+
+// Returns the process exit code.
+int run_kiosk(const KioskOptions& options);
+
+}  // namespace fdvr

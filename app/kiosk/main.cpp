@@ -1,0 +1,70 @@
+// focusdvr: the kiosk. With no arguments it shows the built-in phantom in a window when there is a desktop,
+// full screen through KMS on a bare console, or headless (renders until converged, writes
+// focusdvr-headless.png, exits 0).
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+
+#include "kiosk_app.h"
+#include "platform/error.h"
+
+namespace {
+
+int run(int argc, char** argv) {
+  CLI::App app{"focusdvr: real-time CT volume rendering with depth of field, driven by physical controls"};
+  fdvr::KioskOptions o;
+  std::string config, scene, display, backend, state_file, snapshot_dir, size;
+  bool no_hud = false;
+  app.add_option("--config", config, "kiosk config (TOML, see config/kiosk/kiosk.toml)");
+  app.add_option("--scene", scene, "scene file (TOML); default: the config's, else the built-in phantom");
+  app.add_option("--set", o.scene_overrides, "override a scene key: dotted.key=value (repeatable)");
+  app.add_option("--display", display, "auto, kms, window or headless")
+      ->check(CLI::IsMember({"auto", "kms", "window", "headless"}));
+  app.add_option("--size", size, "window/headless size WIDTHxHEIGHT");
+  app.add_option("--backend", backend, "cpu, cuda or auto")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
+  app.add_option("--script", o.script_path, "timed control events to play (format: app/kiosk/script.h)");
+  app.add_option("--replay", o.replay_paths, "input-hub capture to replay through the bindings (repeatable)");
+  app.add_option("--dump-state", o.dump_state_path, "write the final control state and timings as JSON");
+  app.add_option("--frames-out,--save-frames", o.frames_out_dir, "save every presented frame (rendered image, no HUD) here");
+  app.add_option("--max-frames,--frames", o.max_frames, "stop after this many presented frames")->check(CLI::Range(1L, 1L << 40));
+  app.add_option("--state-file", state_file, "last view and lens (overrides state.file)");
+  app.add_option("--snapshot-dir", snapshot_dir, "where snapshots go (overrides output.snapshot_dir)");
+  app.add_option("--screenshot", o.screenshot_path, "at exit, save the last shown framebuffer, HUD included (.png)");
+  app.add_flag("--no-hud", no_hud, "start with the HUD hidden");
+  app.add_flag("--keep-running", o.keep_running, "headless: keep running after the view has converged");
+  app.add_option("--study", o.study_path, "reader study file (study mode)");
+  CLI11_PARSE(app, argc, argv);
+
+  if (!config.empty()) o.config = fdvr::load_kiosk_config(config);
+  o.config_path = config;
+  if (!scene.empty()) o.config.scene_path = scene;
+  if (!display.empty()) o.config.display = display, o.display_given = true;
+  if (!backend.empty()) o.config.backend = backend;
+  if (!state_file.empty()) o.config.state_file = state_file;
+  if (!snapshot_dir.empty()) o.config.snapshot_dir = snapshot_dir;
+  if (no_hud) o.config.hud_visible = false;
+  if (!size.empty()) {
+    int w = 0, h = 0;
+    char tail = 0;
+    if (std::sscanf(size.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 16384 || h > 16384)
+      throw fdvr::InputError("--size " + size + ": expected WIDTHxHEIGHT, each 16..16384");
+    o.config.display_options.width = w;
+    o.config.display_options.height = h;
+  }
+  return fdvr::run_kiosk(o);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const fdvr::InputError& e) {
+    std::fprintf(stderr, "focusdvr: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "focusdvr: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,39 @@
+// From the control values to the Scene the renderer sees: the kiosk's one step between "controls" and
+// "render". The scene file gives the start view; the controls move from there.
+#pragma once
+
+#include "app/scene/scene.h"
+#include "controls.h"
+#include "kernels/volume.h"
+
+namespace fdvr {
+
+struct DepthRange {
+  float near_mm = 0, far_mm = 0;  // camera depth of the volume box's closest and farthest corner
+};
+
+class KioskView {
+ public:
+  KioskView(Scene base, const Volume& volume);
+
+  // Ranges and defaults that depend on the scene and volume; call after loading and after preset changes.
+  void configure(ControlRegistry& controls) const;
+  // The scene as the controls have it now, for a w x h image.
+  Scene scene_for(const ControlRegistry& controls, int width, int height) const;
+  // The TF of preset `index` (-1: the scene's own).
+  TransferFunction transfer_function(int preset_index) const;
+
+  const Scene& base() const { return base_; }
+  float start_distance_mm() const { return distance_; }
+  float radius_mm() const { return radius_; }
+
+ private:
+  Scene base_;
+  Vec3 target_;
+  float distance_ = 0, radius_ = 0;
+  std::vector<std::string> presets_;
+};
+
+DepthRange volume_depth_range(const Camera& camera, const Volume& volume);
+
+}  // namespace fdvr

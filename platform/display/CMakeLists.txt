@@ -1,0 +1,33 @@
+# The kiosk's displays: headless EGL (always), GLFW window (FOCUSDVR_WINDOW), DRM/KMS (FOCUSDVR_KMS).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FDVR_EGL REQUIRED IMPORTED_TARGET GLOBAL egl glesv2)
+
+# Connector/mode selection is plain C++: its own library so tests need no DRM.
+add_library(focusdvr_kms_select STATIC kms_select.cpp)
+target_include_directories(focusdvr_kms_select PUBLIC ${CMAKE_SOURCE_DIR})
+
+add_library(focusdvr_display STATIC display_common.cpp egl_util.cpp headless_display.cpp gl_presenter.cpp)
+target_include_directories(focusdvr_display PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(focusdvr_display PUBLIC PkgConfig::FDVR_EGL focusdvr_kms_select focusdvr_headers)
+
+if(FOCUSDVR_WINDOW)
+  find_package(glfw3 QUIET)
+  if(TARGET glfw)
+    target_sources(focusdvr_display PRIVATE window_display.cpp)
+    target_link_libraries(focusdvr_display PRIVATE glfw)
+    target_compile_definitions(focusdvr_display PRIVATE FOCUSDVR_HAVE_WINDOW=1)
+  else()
+    message(WARNING "GLFW not found: the kiosk's window backend is off (install libglfw3-dev)")
+  endif()
+endif()
+
+if(FOCUSDVR_KMS)
+  pkg_check_modules(FDVR_KMS QUIET IMPORTED_TARGET libdrm gbm)
+  if(FDVR_KMS_FOUND)
+    target_sources(focusdvr_display PRIVATE kms_display.cpp)
+    target_link_libraries(focusdvr_display PRIVATE PkgConfig::FDVR_KMS)
+    target_compile_definitions(focusdvr_display PRIVATE FOCUSDVR_HAVE_KMS=1)
+  else()
+    message(WARNING "libdrm/gbm not found: the kiosk's KMS backend is off (install libdrm-dev libgbm-dev)")
+  endif()
+endif()
