@@ -6,7 +6,8 @@ add_library(focusdvr_kernels_common STATIC
   volume.cpp
   transfer_function.cpp
   sampling_tables.cpp
-  variant.cpp)
+  variant.cpp
+  empty_space.cpp)
 target_include_directories(focusdvr_kernels_common PUBLIC ${CMAKE_SOURCE_DIR})
 
 if(FOCUSDVR_CUDA)

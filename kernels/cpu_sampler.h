@@ -19,9 +19,11 @@ struct CpuSampler {
     int i1 = i0 + 1 < nx ? i0 + 1 : i0, j1 = j0 + 1 < ny ? j0 + 1 : j0, k1 = k0 + 1 < nz ? k0 + 1 : k0;
     float fx = x - float(i0), fy = y - float(j0), fz = z - float(k0);
     const size_t sx = size_t(nx), sxy = size_t(nx) * size_t(ny);
-    auto at = [&](int i, int j, int k) { return data[size_t(k) * sxy + size_t(j) * sx + size_t(i)]; };
-    float c00 = lerpf(at(i0, j0, k0), at(i1, j0, k0), fx), c10 = lerpf(at(i0, j1, k0), at(i1, j1, k0), fx);
-    float c01 = lerpf(at(i0, j0, k1), at(i1, j0, k1), fx), c11 = lerpf(at(i0, j1, k1), at(i1, j1, k1), fx);
+    // One base address and the three neighbour offsets (0 at the clamped far edge).
+    const float* b = data + size_t(k0) * sxy + size_t(j0) * sx + size_t(i0);
+    const size_t di = size_t(i1 - i0), dj = size_t(j1 - j0) * sx, dk = size_t(k1 - k0) * sxy;
+    float c00 = lerpf(b[0], b[di], fx), c10 = lerpf(b[dj], b[dj + di], fx);
+    float c01 = lerpf(b[dk], b[dk + di], fx), c11 = lerpf(b[dk + dj], b[dk + dj + di], fx);
     return lerpf(lerpf(c00, c10, fy), lerpf(c01, c11, fy), fz);
   }
 };

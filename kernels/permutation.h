@@ -52,26 +52,34 @@ struct SamplingTables {
 // Because p is a prime larger than n^2, (t+1)*p mod n^2 runs through every residue once per window, and
 // S restricted to [0, n^2) is a permutation, so every element appears exactly once.
 struct KernelWindow {
-  int n = 1;       // kernel size of the current window; 1 = no window open
-  int t = 0;       // steps taken in this window
-  uint32_t p = 1;  // prime of this window
-  uint32_t r2 = 0; // rotation of this window
+  int n = 1;        // kernel size of the current window; 1 = no window open
+  int t = 0;        // steps taken in this window
+  uint32_t nn = 1;  // n^2
+  uint32_t q = 0;   // ((t + 1) * p) mod n^2, kept incrementally
+  uint32_t pm = 0;  // p mod n^2
+  uint32_t r2m = 0; // r2 mod n^2
 
   // Returns the element (0..n^2-1) for the next step at kernel size n_new, opening a new window when the
-  // previous one is full or the kernel size changed (the rest of the old window is abandoned).
+  // previous one is full or the kernel size changed (the rest of the old window is abandoned). The moduli are
+  // kept incrementally ((t+1) p mod n^2 grows by p mod n^2 each step), which is the formula above exactly but
+  // without an integer division per step.
   FDVR_HD FDVR_INLINE int next(int n_new, Mwc& rng, const SamplingTables& tabs) {
-    int nn = n_new * n_new;
-    if (n_new != n || t >= nn) {
+    if (n_new != n || uint32_t(t) >= nn) {
       n = n_new;
+      nn = uint32_t(n_new * n_new);
       t = 0;
-      p = tabs.P[rng.next() % uint32_t(kPrimeCount)];
-      r2 = rng.next();
+      pm = tabs.P[rng.next() % uint32_t(kPrimeCount)] % nn;
+      r2m = rng.next() % nn;
+      q = 0;
     }
-    uint32_t idx = (uint32_t(tabs.S[(uint32_t(t + 1) * p) % uint32_t(nn)]) + r2 % uint32_t(nn)) % uint32_t(nn);
+    q += pm;
+    if (q >= nn) q -= nn;
+    uint32_t idx = uint32_t(tabs.S[q]) + r2m;
+    if (idx >= nn) idx -= nn;
     ++t;
     return tabs.S[idx];
   }
-  FDVR_HD void close() { n = 1; t = 0; }
+  FDVR_HD void close() { n = 1; t = 0; nn = 1; }
 };
 
 }  // namespace fdvr

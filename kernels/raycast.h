@@ -5,6 +5,7 @@
 #pragma once
 
 #include "common.h"
+#include "empty_space.h"
 #include "fbcc.h"
 #include "lens.h"
 #include "permutation.h"
@@ -92,8 +93,12 @@ FDVR_HD FDVR_INLINE Sample classify(const TransferTableView& tf, float v, float 
   Vec4 e0 = tf.rgb_sigma[i], e1 = tf.rgb_sigma[i + 1];
   Sample s;
   s.c = {lerpf(e0.x, e1.x, w), lerpf(e0.y, e1.y, w), lerpf(e0.z, e1.z, w)};
-  float sigma = lerpf(e0.w, e1.w, w);
-  s.a = -expm1f(-sigma * ds);  // 1 - exp(-sigma ds): in [0, 1] for any sigma * ds, however stiff
+  if (ds == tf.nominal_ds) {
+    s.a = lerpf(tf.alpha_nominal[i], tf.alpha_nominal[i + 1], w);
+  } else {
+    float sigma = lerpf(e0.w, e1.w, w);
+    s.a = -expm1f(-sigma * ds);  // 1 - exp(-sigma ds): in [0, 1] for any sigma * ds, however stiff
+  }
   s.blur = tf.blur[w < 0.5f ? i : i + 1];
   return s;
 }
@@ -118,15 +123,19 @@ FDVR_HD FDVR_INLINE Vec3 shade(const RenderParams& p, const Sampler& vol, Vec3 x
           minf(c.z * k + p.shade.specular * spec, 1.f)};
 }
 
-template <class Sampler, bool Shade, bool CountStats>
+template <class Sampler, bool Shade, bool CountStats, bool KnownInside = false>
 FDVR_HD FDVR_INLINE Sample sample_at(const RenderParams& p, const Sampler& vol, const TransferTableView& tf, Vec3 x,
                                      float ds, RayCounters& cnt) {
-  if (!inside_visible(p, x)) return {{p.empty_rgba.x, p.empty_rgba.y, p.empty_rgba.z}, 0.f, 1};
+  if (!KnownInside && !inside_visible(p, x)) return {{p.empty_rgba.x, p.empty_rgba.y, p.empty_rgba.z}, 0.f, 1};
   if constexpr (CountStats) ++cnt.fetches;
   Sample s = classify(tf, vol.sample(x), ds);
-  if constexpr (Shade) {
-    if (s.a > 0.f) s.c = shade(p, vol, x, s.c, Vec3{});
+  // A transparent sample is empty space wherever it lies: it carries the edge-highlighting colour, so blurred
+  // edges against air inside the volume are tinted like those at the volume's border (design section 4).
+  if (!(s.a > 0.f)) {
+    s.c = {p.empty_rgba.x, p.empty_rgba.y, p.empty_rgba.z};
+    return s;
   }
+  if constexpr (Shade) s.c = shade(p, vol, x, s.c, Vec3{});
   return s;
 }
 
@@ -136,12 +145,16 @@ FDVR_HD FDVR_INLINE Sample sample_at(const RenderParams& p, const Sampler& vol, 
 // The central reflection E' of C' = A' + offset is A' - offset.
 FDVR_HD FDVR_INLINE Vec3 kernel_offset(int e, int n, Vec3 pr, Vec3 pu) {
   float half = 0.5f * float(n - 1);
-  return pr * (float(e / n) - half) + pu * (half - float(e % n));
+  // e / n through a float reciprocal: exact for e < 64^2 (the quotient's fraction is >= 1/(2n) from an
+  // integer, far above float error) and much cheaper than an integer division on the GPU.
+  int i = int((float(e) + 0.5f) * (1.f / float(n)));
+  int j = e - i * n;
+  return pr * (float(i) - half) + pu * (half - float(j));
 }
 
 template <class Sampler, KernelSampling K, bool Dof, bool Tfbb, bool Shade, bool CountStats>
 FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferTableView& tf,
-                      const SamplingTables& tabs, int px, int py, RayCounters& cnt) {
+                      const SamplingTables& tabs, const SkipGridView& skip, int px, int py, RayCounters& cnt) {
   constexpr bool kBlur = K != KernelSampling::None;
   Ray ray = setup_ray(p, px, py, kBlur && Dof);
   Vec4 acc{0.f, 0.f, 0.f, 0.f};
@@ -168,14 +181,28 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
       if (!(tb > ta)) continue;
       float ds = tb - ta, t = 0.5f * (ta + tb);
       Vec3 x = ray.origin_i + ray.dir_i * t;
+      if (skip.occupied && !brick_occupied(skip, x)) {
+        // Every sample until the ray leaves this brick has opacity exactly 0: jump to the first step beyond it.
+        float t_exit = brick_exit(x, ray.origin_i, ray.dir_i, t);
+        float s_next = ceilf(t_exit / step - jitter - kf);
+        if (s_next > float(s)) s = int(s_next) - 1;
+        continue;
+      }
       if constexpr (CountStats) ++cnt.steps;
-      Sample centre = sample_at<Sampler, Shade, CountStats>(p, vol, tf, x, ds, cnt);
+      // DoF alone knows the blur level before fetching anything: a blurred step then needs no centre sample.
+      constexpr bool kDepthOnly = kBlur && Dof && !Tfbb;
+      int n_depth = 1;
+      if constexpr (kDepthOnly) n_depth = dof_blur_level(p.lens, t * ray.cos_theta);
+      Sample centre{};
+      // Without blur the ray's interval lies inside the crop box and clip planes (setup_ray), so the centre
+      // needs no inside test; blurred rays also march through the margin outside.
+      if (!kDepthOnly || n_depth == 1) centre = sample_at<Sampler, Shade, CountStats, !kBlur>(p, vol, tf, x, ds, cnt);
       Sample out = centre;
       if constexpr (kBlur) {
         float Lp = t * ray.cos_theta;
         int n = 1;
         if constexpr (Dof && Tfbb) n = combined_blur_level(centre.blur, dof_blur_level(p.lens, Lp));
-        else if constexpr (Dof) n = dof_blur_level(p.lens, Lp);
+        else if constexpr (Dof) n = n_depth;
         else n = centre.blur > p.lens.n_max ? p.lens.n_max : centre.blur;
         if (n > 1) {
           Vec3 pr = kr * Lp, pu = ku * Lp;  // one pixel of lateral offset at this depth

@@ -25,8 +25,13 @@ class CpuRenderer final : public Renderer {
   void set_volume(const Volume& v) override {
     volume_ = &v;
     sampler_ = {v.voxels.data(), v.dims.x, v.dims.y, v.dims.z};
+    skip_map_.build_minmax(v);
   }
-  void set_transfer(const TransferTable& t) override { table_ = t; }
+  void set_transfer(const TransferTable& t) override {
+    table_ = t;
+    alpha_ds_ = -1.f;
+    skip_map_.invalidate();
+  }
 
   double render(const RenderParams& p, bool accumulate, RenderStats* stats) override {
     if (!volume_) throw std::logic_error("render() before set_volume()");
@@ -37,10 +42,23 @@ class CpuRenderer final : public Renderer {
     frame_.width = W;
     frame_.height = H;
     frame_.pixels.resize(size_t(W) * size_t(H));
-    const TransferTableView tf = table_.view();
+    TransferTableView tf = table_.view();
+    if (alpha_ds_ != p.step_mm) {
+      alpha_.resize(table_.rgb_sigma.size());
+      nominal_step_alphas(table_, p.step_mm, alpha_.data());
+      alpha_ds_ = p.step_mm;
+    }
+    tf.alpha_nominal = alpha_.data();
+    tf.nominal_ds = p.step_mm;
     const SamplingTables tabs = tables_.view();
     RayCounters total;
-    dispatch_variant(select_variant(p), [&](auto k, auto dof, auto tfbb, auto shade) {
+    const KernelVariant variant = select_variant(p);
+    SkipGridView skip;
+    if (p.empty_space_skipping) {
+      skip_map_.update(table_, variant.sampling != KernelSampling::None ? p.blur_reach_index : 0.f);
+      skip = {skip_map_.occupancy().data(), skip_map_.bricks()};
+    }
+    dispatch_variant(variant, [&](auto k, auto dof, auto tfbb, auto shade) {
       constexpr KernelSampling K = decltype(k)::value;
       auto run = [&](auto count) {
         constexpr bool C = decltype(count)::value;
@@ -51,7 +69,7 @@ class CpuRenderer final : public Renderer {
           for (int x = 0; x < W; ++x)
             frame_.pixels[size_t(y) * size_t(W) + size_t(x)] =
                 cast_ray<CpuSampler, K, decltype(dof)::value, decltype(tfbb)::value, decltype(shade)::value, C>(
-                    p, sampler_, tf, tabs, x, y, cnt);
+                    p, sampler_, tf, tabs, skip, x, y, cnt);
           steps += cnt.steps;
           fetches += cnt.fetches;
           kfetches += cnt.kernel_fetches;
@@ -121,6 +139,9 @@ class CpuRenderer final : public Renderer {
   const Volume* volume_ = nullptr;
   CpuSampler sampler_;
   TransferTable table_;
+  EmptySpaceMap skip_map_;
+  std::vector<float> alpha_;  // per-entry opacity at alpha_ds_
+  float alpha_ds_ = -1.f;
   Image frame_;
   std::vector<std::array<double, 4>> sum_;
   int frames_ = 0;

@@ -33,11 +33,11 @@ struct CudaSampler {
 
 template <KernelSampling K, bool Dof, bool Tfbb, bool Shade>
 __global__ void raycast_kernel(RenderParams p, CudaSampler vol, TransferTableView tf, SamplingTables tabs,
-                               float4* frame, float4* sum, int accumulate) {
+                               SkipGridView skip, float4* frame, float4* sum, int accumulate) {
   int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
   if (x >= p.camera.width || y >= p.camera.height) return;
   RayCounters cnt;
-  Vec4 c = cast_ray<CudaSampler, K, Dof, Tfbb, Shade, false>(p, vol, tf, tabs, x, y, cnt);
+  Vec4 c = cast_ray<CudaSampler, K, Dof, Tfbb, Shade, false>(p, vol, tf, tabs, skip, x, y, cnt);
   size_t i = size_t(y) * size_t(p.camera.width) + size_t(x);
   float4 v = make_float4(c.x, c.y, c.z, c.w);
   frame[i] = v;
@@ -122,12 +122,15 @@ class CudaRenderer final : public Renderer {
     td.readMode = cudaReadModeElementType;
     td.normalizedCoords = 0;
     check(cudaCreateTextureObject(&sampler_.tex, &res, &td, nullptr), "cudaCreateTextureObject");
+    skip_map_.build_minmax(v);
   }
 
   void set_transfer(const TransferTable& t) override {
     table_ = t;
     tf_rgb_.upload(reinterpret_cast<const float4*>(t.rgb_sigma.data()), t.rgb_sigma.size());
     tf_blur_.upload(t.blur.data(), t.blur.size());
+    skip_map_.invalidate();
+    alpha_ds_ = -1.f;
   }
 
   double render(const RenderParams& p, bool accumulate, RenderStats* stats) override {
@@ -143,12 +146,27 @@ class CudaRenderer final : public Renderer {
     TransferTableView tf = table_.view();
     tf.rgb_sigma = reinterpret_cast<const Vec4*>(tf_rgb_.ptr);
     tf.blur = tf_blur_.ptr;
+    if (alpha_ds_ != p.step_mm) {
+      std::vector<float> a(table_.rgb_sigma.size());
+      nominal_step_alphas(table_, p.step_mm, a.data());
+      tf_alpha_.upload(a.data(), a.size());
+      alpha_ds_ = p.step_mm;
+    }
+    tf.alpha_nominal = tf_alpha_.ptr;
+    tf.nominal_ds = p.step_mm;
     SamplingTables tabs{S_.ptr, P_.ptr};
+    const KernelVariant variant = select_variant(p);
+    SkipGridView skip;
+    if (p.empty_space_skipping) {
+      if (skip_map_.update(table_, variant.sampling != KernelSampling::None ? p.blur_reach_index : 0.f))
+        occupancy_.upload(skip_map_.occupancy().data(), skip_map_.occupancy().size());
+      skip = {occupancy_.ptr, skip_map_.bricks()};
+    }
     dim3 block(16, 8), grid((W + 15) / 16, (H + 7) / 8);
     check(cudaEventRecord(start_), "cudaEventRecord");
-    dispatch_variant(select_variant(p), [&](auto k, auto dof, auto tfbb, auto shade) {
+    dispatch_variant(variant, [&](auto k, auto dof, auto tfbb, auto shade) {
       raycast_kernel<decltype(k)::value, decltype(dof)::value, decltype(tfbb)::value, decltype(shade)::value>
-          <<<grid, block>>>(p, sampler_, tf, tabs, frame_.ptr, sum_.ptr, accumulate ? 1 : 0);
+          <<<grid, block>>>(p, sampler_, tf, tabs, skip, frame_.ptr, sum_.ptr, accumulate ? 1 : 0);
     });
     check(cudaGetLastError(), "raycast kernel launch");
     check(cudaEventRecord(stop_), "cudaEventRecord");
@@ -214,6 +232,10 @@ class CudaRenderer final : public Renderer {
   TransferTable table_;
   DeviceBuffer<float4> tf_rgb_;
   DeviceBuffer<uint8_t> tf_blur_;
+  DeviceBuffer<float> tf_alpha_;
+  float alpha_ds_ = -1.f;
+  EmptySpaceMap skip_map_;
+  DeviceBuffer<uint8_t> occupancy_;
   DeviceBuffer<uint16_t> S_;
   DeviceBuffer<uint32_t> P_;
   DeviceBuffer<float4> frame_, sum_;

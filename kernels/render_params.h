@@ -48,6 +48,7 @@ struct RenderParams {
   KernelSampling sampling = KernelSampling::None;
   bool dof = false;              // blur from depth (thin lens)
   bool tfbb = false;             // blur from the TF material
+  int tfbb_max_blur = 1;         // largest material blur level; TFBB is inactive (plain variant) when it is 1
   FbccMode fbcc = FbccMode::None;
   float fbcc_strength = 1.f;
   Vec4 empty_rgba{0.5f, 0.5f, 0.5f, 0.f};  // edge highlighting colour of samples outside the volume; alpha 0
@@ -65,6 +66,10 @@ struct RenderParams {
   // Extra margin (voxel index units) around the crop box that DoF rays still march through, so blurred
   // edges are not cut (design section 4); 0 when no blur is active.
   float blur_margin_index = 0.f;
+  // Largest lateral reach of a kernel point (voxel index units), DoF or TFBB: empty-space skipping dilates the
+  // occupancy by this much when blur is active.
+  float blur_reach_index = 0.f;
+  bool empty_space_skipping = true;
 };
 
 struct RenderStats {

@@ -12,6 +12,10 @@ float mapped_value(const TransferFunction& tf, float value) {
 }
 }  // namespace
 
+void nominal_step_alphas(const TransferTable& t, float ds, float* alpha) {
+  for (size_t i = 0; i < t.rgb_sigma.size(); ++i) alpha[i] = float(-std::expm1(-double(t.rgb_sigma[i].w) * double(ds)));
+}
+
 float material_opacity(const TransferFunction& tf, const Material& m, float v) {
   const auto& pts = m.opacity;
   if (pts.empty()) return 0.f;
@@ -61,6 +65,22 @@ TransferTable bake(const TransferFunction& tf, float v0, float v1, int size) {
     if (wsum > 0.0) c = c / float(wsum);
     double sigma = transmit <= 0.0 ? double(kMaxSigma) : -std::log(transmit) / tf.reference_step_mm;
     t.rgb_sigma[size_t(i)] = {c.x, c.y, c.z, float(std::min(sigma, double(kMaxSigma)))};
+  }
+  // Transparent entries take the colour of the nearest visible entry, so colour does not ramp towards black
+  // where a material's opacity ramp starts (the renderer gives fully transparent samples the empty-space colour).
+  int last = -1;
+  for (int i = 0; i < size; ++i) {
+    if (t.rgb_sigma[size_t(i)].w > 0.f) {
+      for (int k = last + 1; k < i; ++k) {
+        const Vec4& near = (last >= 0 && k - last <= i - k) ? t.rgb_sigma[size_t(last)] : t.rgb_sigma[size_t(i)];
+        t.rgb_sigma[size_t(k)] = {near.x, near.y, near.z, 0.f};
+      }
+      last = i;
+    }
+  }
+  for (int k = last + 1; last >= 0 && k < size; ++k) {
+    const Vec4& near = t.rgb_sigma[size_t(last)];
+    t.rgb_sigma[size_t(k)] = {near.x, near.y, near.z, 0.f};
   }
   return t;
 }

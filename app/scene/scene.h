@@ -73,6 +73,7 @@ struct QualitySpec {
   uint32_t seed = 1;
   int frames = 1;           // progressive frames averaged for a still image
   bool jitter = true;
+  bool empty_space_skipping = true;  // jump over bricks the TF makes fully transparent (image unchanged)
 };
 
 struct Scene {

@@ -121,6 +121,7 @@ RenderParams build_render_params(const Scene& s, const Volume& v) {
                : e.dof == "full-kernel"              ? KernelSampling::FullKernel
                                                      : KernelSampling::Stochastic;  // also TFBB's method with dof = off
   p.tfbb = e.tfbb;
+  for (const Material& m : s.tf.materials) p.tfbb_max_blur = std::max(p.tfbb_max_blur, std::min(m.blur, ls.n_max));
   p.fbcc = e.fbcc;
   p.fbcc_strength = e.fbcc_strength;
   float edge = e.edge == EdgeColor::Dark ? 0.f : (e.edge == EdgeColor::Light ? 1.f : 0.5f);
@@ -146,19 +147,24 @@ RenderParams build_render_params(const Scene& s, const Volume& v) {
   // against a runaway loop.
   p.max_steps = int(std::min(1.0e8, 4.0 * double(diag) / double(p.step_mm) + 16.0));
 
-  if (p.dof && p.lens.aperture_mm > 0.f) {
-    // Design section 4: rays within half the largest kernel diagonal of the volume's footprint must still be
-    // cast, or blurred edges are cut. The largest kernel that really occurs is at the volume's nearest or farthest
-    // depth (the CoC grows monotonically away from the focus band), so the margin uses that, not n_max.
-    int n_eff = std::max(dof_blur_level(p.lens, near_depth), dof_blur_level(p.lens, far_depth));
-    if (s.effects.tfbb)
-      for (const Material& m : s.tf.materials) n_eff = std::max(n_eff, std::min(m.blur, p.lens.n_max));
-    const float margin_px = float(n_eff) * 1.41421356f * 0.5f + 1.f;
-    const float margin_mm = margin_px * p.camera.pixel_pitch * std::max(far_depth, 1.f);
-    Vec3 sp = v.spacing();
-    p.blur_margin_index = margin_mm / std::max(1e-6f, std::min(sp.x, std::min(sp.y, sp.z)));
-    p.max_steps = int(std::min(1.0e8, double(p.max_steps) + 4.0 * double(margin_mm) / double(p.step_mm)));
+  // Design section 4: rays within half the largest kernel diagonal of the volume's footprint must still be
+  // cast, or blurred edges are cut. The largest DoF kernel that really occurs is at the volume's nearest or
+  // farthest depth (the CoC grows monotonically away from the focus band), so the margin uses that, not n_max.
+  const Vec3 sp = v.spacing();
+  const float min_spacing = std::max(1e-6f, std::min(sp.x, std::min(sp.y, sp.z)));
+  auto reach_index = [&](int n) {
+    const float reach_px = float(n) * 1.41421356f * 0.5f + 1.f;
+    return reach_px * p.camera.pixel_pitch * std::max(far_depth, 1.f) / min_spacing;
+  };
+  const bool dof_active = p.dof && p.lens.aperture_mm > 0.f;
+  const int n_dof = dof_active ? std::max(dof_blur_level(p.lens, near_depth), dof_blur_level(p.lens, far_depth)) : 1;
+  const int n_tfbb = p.tfbb ? p.tfbb_max_blur : 1;
+  if (dof_active) {
+    p.blur_margin_index = reach_index(std::max(n_dof, n_tfbb));
+    p.max_steps = int(std::min(1.0e8, double(p.max_steps) + 4.0 * double(p.blur_margin_index * min_spacing) / double(p.step_mm)));
   }
+  if (std::max(n_dof, n_tfbb) > 1) p.blur_reach_index = reach_index(std::max(n_dof, n_tfbb));
+  p.empty_space_skipping = s.quality.empty_space_skipping;
   return p;
 }
 

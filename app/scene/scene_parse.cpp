@@ -160,6 +160,7 @@ void parse_quality(TomlReader r, QualitySpec& q) {
   q.seed = uint32_t(r.integer("seed", int(q.seed), 0, 2147483647));
   q.frames = r.integer("frames", q.frames, 1, 1 << 16);
   q.jitter = r.boolean("jitter", q.jitter);
+  q.empty_space_skipping = r.boolean("empty_space_skipping", q.empty_space_skipping);
   r.finish();
 }
 

@@ -55,10 +55,15 @@ TEST(Tfbb, SharpMaterialIsIdenticalToFullFocusWhereOnlyItIsSeen) {
 
 TEST(DofTfbb, AllSharpMaterialsGiveExactlyTheDofImage) {
   Volume v = test::two_blocks();
+  // A blurred material whose values never occur keeps the DoF+TFBB variant running while every sample seen is
+  // TFBB-sharp.
+  const std::string scene = std::string(test::kTwoBlocksScene) +
+                            "\n[[tf.material]]\nname = \"unused\"\nopacity = [[7.0, 0.5], [8.0, 0.5]]\nblur = 7\n";
   for (const char* method : {"stochastic", "random", "full-kernel"}) {
     std::string m = std::string("effects.dof=\"") + method + "\"";
-    test::Rendered dof = render_volume(v, test::kTwoBlocksScene, {m});
-    test::Rendered both = render_volume(v, test::kTwoBlocksScene, {m, "effects.tfbb=true"});
+    test::Rendered dof = render_volume(v, scene, {m});
+    test::Rendered both = render_volume(v, scene, {m, "effects.tfbb=true"});
+    ASSERT_EQ(select_variant(both.params).name(), std::string(method) + "+dof+tfbb");
     EXPECT_TRUE(bit_identical(dof.image, both.image)) << method << ": a TFBB-sharp sample takes the DoF blur of its depth";
   }
 }

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "kernels/raycast.h"
 #include "kernels/transfer_function.h"
@@ -51,6 +52,28 @@ TEST(TransferFunction, WindowLevelShiftMovesEveryControlPoint) {
   tf.level_shift = 50.f;
   EXPECT_NEAR(material_opacity(tf, tf.materials[0], 200.f), 0.5f, 1e-6f);
   EXPECT_EQ(material_opacity(tf, tf.materials[0], 140.f), 0.f);
+}
+
+}  // namespace
+}  // namespace fdvr
+
+namespace fdvr {
+namespace {
+
+TEST(TransferFunction, NominalStepTableMatchesTheExponential) {
+  TransferFunction tf;
+  tf.materials.push_back({"m", {1, 0, 0}, {{0.f, 0.f}, {5.f, 0.9f}, {10.f, 0.2f}}, 1});
+  TransferTable t = bake(tf, 0.f, 10.f, 256);
+  std::vector<float> alpha(t.rgb_sigma.size());
+  nominal_step_alphas(t, 0.7f, alpha.data());
+  TransferTableView fast = t.view();
+  fast.alpha_nominal = alpha.data();
+  fast.nominal_ds = 0.7f;
+  for (float v = 0.f; v <= 10.f; v += 0.037f) {
+    // Entries agree exactly; between entries the table interpolates opacity instead of extinction, which on a
+    // 256-entry table differs by far less than 8-bit display precision.
+    EXPECT_NEAR(classify(fast, v, 0.7f).a, classify(t.view(), v, 0.7f).a, 2e-3f) << v;
+  }
 }
 
 }  // namespace
