@@ -21,5 +21,12 @@ packages=(
   # study mode
   libsqlite3-dev libboost-math-dev gnuplot-nox
 )
+# Nothing to do when every package is already there (keeps repeated runs and offline machines quiet).
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then exit 0; fi
+echo "installing: ${missing[*]}"
 if [ -z "${FOCUSDVR_SKIP_APT_UPDATE:-}" ]; then $SUDO apt-get update -qq; fi
-$SUDO apt-get install -y -qq --no-install-recommends "${packages[@]}"
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
