@@ -54,6 +54,8 @@ Material parse_material(TomlReader r, int n_max_limit) {
 
 void parse_tf(TomlReader r, Scene& s) {
   s.tf_preset = r.string("preset", "");
+  // A [tf] table that lists no materials adjusts the default preset (e.g. only a window/level shift or blurs).
+  if (s.tf_preset.empty() && !r.has("material") && s.origin.rfind("preset ", 0) != 0) s.tf_preset = "ct-angiography";
   TransferFunction tf;
   if (!s.tf_preset.empty()) {
     toml::table pt = toml::parse(preset_text(s.tf_preset), "preset:" + s.tf_preset);

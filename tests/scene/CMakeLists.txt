@@ -1,0 +1,2 @@
+focusdvr_add_test(test_scene test_scene_format.cpp test_phantoms.cpp)
+target_link_libraries(test_scene PRIVATE focusdvr_scene)
