@@ -94,6 +94,7 @@ class Kiosk {
   void act(const std::string& action, const ControlEvent& e);
   void render_frame(std::int64_t now);
   void reload_config();
+  void write_pending_snapshots();
   void save_image(const Image& img, const std::string& path, const char* what);
   SavedState saved_state() const { return {view_->base().origin, controls_.persisted_values()}; }
   HudModel hud_model() const;
@@ -144,7 +145,7 @@ void Kiosk::load_scene() {
   Scene scene = load_kiosk_scene(cfg_.scene_path, opt_.scene_overrides);
   volume_ = load_scene_volume(scene);
   build_render_params(scene, volume_);  // validates the lens against the volume now, not mid-loop
-  view_ = std::make_unique<KioskView>(scene, volume_);
+  view_ = std::make_unique<KioskView>(scene, volume_, display_->width(), display_->height());
   controls_ = ControlRegistry();
   view_->configure(controls_);
   renderer_->set_volume(volume_);
@@ -164,11 +165,22 @@ void Kiosk::save_image(const Image& img, const std::string& path, const char* wh
   }
 }
 
+void Kiosk::write_pending_snapshots() {
+  for (; snapshots_pending_ > 0; --snapshots_pending_) {
+    char name[64];
+    std::snprintf(name, sizeof name, "/snapshot_%03d.png", snapshot_count_++);
+    save_image(image_, cfg_.snapshot_dir + name, "snapshot");
+  }
+}
+
 void Kiosk::act(const std::string& a, const ControlEvent& e) {
   if (a == "focus.pick") {
     pick_pending_ = true;
   } else if (a == "snapshot") {
+    // A converged view is saved as it is now (before any later event of the same batch changes it); a
+    // moving one once it has converged.
     ++snapshots_pending_;
+    if (converged_) write_pending_snapshots();
   } else if (a == "reset") {
     controls_.reset_to_defaults();
     view_->configure(controls_);
@@ -293,12 +305,7 @@ void Kiosk::render_frame(std::int64_t now) {
     std::snprintf(name, sizeof name, "/frame_%05ld.png", frames_);
     write_image(image_, opt_.frames_out_dir + name);
   }
-  if (snapshots_pending_ > 0 && (converged_ || sweep_.running())) {
-    char name[64];
-    std::snprintf(name, sizeof name, "/snapshot_%03d.png", snapshot_count_++);
-    save_image(image_, cfg_.snapshot_dir + name, "snapshot");
-    --snapshots_pending_;
-  }
+  if (converged_ || sweep_.running()) write_pending_snapshots();
   if (hud_visible_) {
     HudModel m = hud_model();
     m.refine_frames = refine;
@@ -382,6 +389,12 @@ int Kiosk::run() {
 
   backend_ = resolve_backend(cfg_.backend);
   renderer_ = make_renderer(backend_ == "cuda" ? Backend::Cuda : Backend::Cpu);
+  // Validate the scene before touching the display (a bad file must not blank the screen), then load it for
+  // the display's aspect.
+  load_kiosk_scene(cfg_.scene_path, opt_.scene_overrides);
+  DisplayKind kind = parse_display_kind(cfg_.display);
+  std::string why;
+  display_ = open_display(kind, cfg_.display_options, &why);
   load_scene();
   const Scene& base = view_->base();
   if (!opt_.script_path.empty())
@@ -390,9 +403,6 @@ int Kiosk::run() {
   if (cfg_.demo_after_min > 0)
     demo_script = load_script(cfg_.demo_script, [&](const std::string& n) { return controls_.has(n); });
 
-  DisplayKind kind = parse_display_kind(cfg_.display);
-  std::string why;
-  display_ = open_display(kind, cfg_.display_options, &why);
   spdlog::info("display: {}{}", display_->describe(), why.empty() ? "" : " (auto: " + why + ")");
   spdlog::info("renderer: {} on {}", backend_, renderer_->device_name());
   std::vector<std::string> warnings;
@@ -491,6 +501,8 @@ int Kiosk::run() {
       message_ = d > 0 ? "focus picked at " + std::to_string(int(std::lround(d))) + " mm" : "pick: nothing opaque there";
       message_until_ns_ = now + 2000000000LL;
     }
+    // A snapshot of a converged view is the image already rendered: no extra frame (which would add a sample).
+    if (converged_) write_pending_snapshots();
     // 3. Render and present, or idle.
     const bool idle = converged_ && snapshots_pending_ == 0 && !sweep_.running();
     if (idle) {

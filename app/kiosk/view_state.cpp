@@ -29,8 +29,9 @@ DepthRange volume_depth_range(const Camera& cam, const Volume& v) {
   return r;
 }
 
-KioskView::KioskView(Scene base, const Volume& volume) : base_(std::move(base)), presets_(preset_names()) {
-  Camera c = build_camera(base_.camera, volume, 64, 64, &distance_);
+KioskView::KioskView(Scene base, const Volume& volume, int width, int height)
+    : base_(std::move(base)), presets_(preset_names()) {
+  Camera c = build_camera(base_.camera, volume, width, height, &distance_);
   target_ = c.position + c.forward * distance_;
   Vec3 corners[8];
   volume_corners(volume, corners);

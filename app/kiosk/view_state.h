@@ -14,7 +14,8 @@ struct DepthRange {
 
 class KioskView {
  public:
-  KioskView(Scene base, const Volume& volume);
+  // The start distance fits the volume into a width x height view (the display's aspect).
+  KioskView(Scene base, const Volume& volume, int width, int height);
 
   // Ranges and defaults that depend on the scene and volume; call after loading and after preset changes.
   void configure(ControlRegistry& controls) const;

@@ -2,8 +2,8 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FDVR_EGL REQUIRED IMPORTED_TARGET GLOBAL egl glesv2)
 
-# Connector/mode selection is plain C++: its own library so tests need no DRM.
-add_library(focusdvr_kms_select STATIC kms_select.cpp)
+# Connector/mode and backend selection are plain C++: their own library so tests need no DRM or EGL.
+add_library(focusdvr_kms_select STATIC kms_select.cpp display_kind.cpp)
 target_include_directories(focusdvr_kms_select PUBLIC ${CMAKE_SOURCE_DIR})
 
 add_library(focusdvr_display STATIC display_common.cpp egl_util.cpp headless_display.cpp gl_presenter.cpp)

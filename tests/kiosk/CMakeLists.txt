@@ -1,0 +1,15 @@
+if(NOT TARGET focusdvr_kiosk_core)
+  return()
+endif()
+find_package(nlohmann_json QUIET)
+focusdvr_add_test(test_kiosk
+  test_controls.cpp test_script.cpp test_kms_select.cpp test_kiosk_config.cpp test_quality_focus.cpp
+  test_kiosk_runs.cpp child_process.cpp)
+target_include_directories(test_kiosk PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_kiosk PRIVATE focusdvr_kiosk_core focusdvr_image_io)
+if(TARGET nlohmann_json::nlohmann_json)
+  target_link_libraries(test_kiosk PRIVATE nlohmann_json::nlohmann_json)
+endif()
+# The end-to-end tests run the real program as a child process.
+add_dependencies(test_kiosk focusdvr)
+target_compile_definitions(test_kiosk PRIVATE FOCUSDVR_KIOSK_BIN="$<TARGET_FILE:focusdvr>")

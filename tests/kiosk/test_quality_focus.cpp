@@ -1,0 +1,161 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "app/kiosk/adaptive_quality.h"
+#include "app/kiosk/focus_tools.h"
+#include "app/kiosk/keyboard_mouse.h"
+#include "app/kiosk/platform_report.h"
+#include "app/kiosk/view_state.h"
+#include "app/scene/scene.h"
+#include "app/scene/scene_build.h"
+
+namespace fdvr {
+namespace {
+
+// A synthetic machine: frame time = full_ms * s^2 / k.
+double frame_time(double full_ms, const QualityLevel& q) { return full_ms * q.scale * q.scale / q.step_factor; }
+
+TEST(AdaptiveQuality, HoldsTheTargetOnASlowMachine) {
+  AdaptiveQuality aq(33, 0.25f, 4);
+  QualityLevel q = aq.level();
+  for (int i = 0; i < 20; ++i) q = aq.update(q, frame_time(200, q));
+  EXPECT_LE(frame_time(200, q), 33 * 1.001);
+  EXPECT_GE(frame_time(200, q), 33 * 0.8);  // and does not waste quality (scale quantized to 1/32)
+  EXPECT_EQ(q.step_factor, 1.f);  // resolution is given up first
+}
+
+TEST(AdaptiveQuality, FullQualityWhenTheMachineIsFast) {
+  AdaptiveQuality aq(33, 0.25f, 4);
+  QualityLevel q = aq.level();
+  for (int i = 0; i < 20; ++i) q = aq.update(q, frame_time(10, q));
+  EXPECT_EQ(q.scale, 1.f);
+  EXPECT_EQ(q.step_factor, 1.f);
+}
+
+TEST(AdaptiveQuality, StepGrowsOnlyAtTheSmallestScaleAndIsBounded) {
+  AdaptiveQuality aq(10, 0.25f, 4);
+  QualityLevel q = aq.level();
+  for (int i = 0; i < 30; ++i) q = aq.update(q, frame_time(1000, q));
+  EXPECT_EQ(q.scale, 0.25f);
+  EXPECT_EQ(q.step_factor, 4.f);
+  EXPECT_EQ(aq.update(q, std::nan("")).scale, q.scale);  // a bogus measurement changes nothing
+}
+
+TEST(FocusSweep, OscillatesThroughTheBandAtTheRate) {
+  FocusSweep s;
+  s.start(500, 40, 0.5, 0);
+  const std::int64_t sec = 1000000000;
+  EXPECT_NEAR(s.focus_at(0), 500, 1e-9);
+  EXPECT_NEAR(s.focus_at(sec / 2), 520, 1e-9);  // quarter period at 0.5 Hz
+  EXPECT_NEAR(s.focus_at(3 * sec / 2), 480, 1e-9);
+  EXPECT_NEAR(s.focus_at(2 * sec), 500, 1e-6);
+  double lo = 1e9, hi = -1e9;
+  for (int i = 0; i < 1000; ++i) lo = std::min(lo, s.focus_at(i * sec / 100)), hi = std::max(hi, s.focus_at(i * sec / 100));
+  EXPECT_NEAR(hi - lo, 40, 1e-3);
+}
+
+TEST(PickToFocus, FindsTheSurfaceDepthOfAnOpaqueSlab) {
+  // A volume that is empty except for an opaque slab between two known depths.
+  Scene scene = default_scene();
+  scene.volume.phantom_size = 32;
+  scene.quality.width = 64;
+  scene.quality.height = 48;
+  Volume v = load_scene_volume(scene);
+  float lo, hi;
+  value_range(v, lo, hi);
+  std::fill(v.voxels.begin(), v.voxels.end(), lo);
+  RenderParams p = build_render_params(scene, v);
+  // Fill the voxels beyond depth d0 along the view axis with the highest value (opaque in the preset).
+  const DepthRange dr = volume_depth_range(p.camera, v);
+  const float d0 = 0.5f * (dr.near_mm + dr.far_mm);
+  for (int k = 0; k < v.dims.z; ++k)
+    for (int j = 0; j < v.dims.y; ++j)
+      for (int i = 0; i < v.dims.x; ++i) {
+        Vec3 x = v.index_to_patient.point({float(i), float(j), float(k)});
+        if (dot(x - p.camera.position, p.camera.forward) > d0) v.voxels[v.index(i, j, k)] = hi;
+      }
+  TransferTable t = build_transfer_table(scene, v);
+  const float d = pick_focus_depth(p, v, t, 32, 24);
+  ASSERT_GT(d, 0);
+  const float voxel = v.spacing().x;
+  EXPECT_NEAR(d, d0, 1.5f * voxel + p.step_mm);
+  EXPECT_LT(pick_focus_depth(p, v, t, -5, 3), 0);                      // outside the image: nothing
+}
+
+TEST(KioskView, ControlsMoveTheSceneFromItsStart) {
+  Scene scene = default_scene();
+  scene.volume.phantom_size = 16;
+  Volume v = load_scene_volume(scene);
+  KioskView view(scene, v, 64, 48);
+  ControlRegistry c;
+  view.configure(c);
+  Scene s0 = view.scene_for(c, 64, 48);
+  RenderParams p0 = build_render_params(s0, v), ref = build_render_params([&] {
+    Scene r = scene;
+    r.quality.width = 64;
+    r.quality.height = 48;
+    return r;
+  }(), v);
+  EXPECT_NEAR(length(p0.camera.position - ref.camera.position), 0, 1e-3);  // untouched controls = the scene
+  EXPECT_NEAR(p0.lens.focus_mm, ref.lens.focus_mm, 1e-3);
+  c.apply({"camera.zoom", ControlChange::Absolute, 1, 1, "t"});
+  RenderParams p1 = build_render_params(view.scene_for(c, 64, 48), v);
+  const Vec3 target = ref.camera.position + ref.camera.forward * view.start_distance_mm();
+  EXPECT_NEAR(length(p1.camera.position - target), 0.5f * view.start_distance_mm(), 1e-2);  // zoom 1 = half distance
+  c.apply({"aperture", ControlChange::Absolute, 7, 1, "t"});
+  EXPECT_EQ(build_render_params(view.scene_for(c, 64, 48), v).lens.aperture_mm, 7.f);
+  EXPECT_TRUE(build_render_params(view.scene_for(c, 64, 48), v).dof);
+}
+
+TEST(KeyboardMouse, KeysAndDragsBecomeControlEvents) {
+  KeyboardMouse km;
+  UiEvent down{UiEvent::KeyDown};
+  down.key = 'F';
+  down.time_ns = 77;
+  auto e = km.translate(down);
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].control, "focus_distance");
+  EXPECT_EQ(e[0].change, ControlChange::Relative);
+  EXPECT_GT(e[0].value, 0);
+  EXPECT_EQ(e[0].time_ns, 77);
+  UiEvent snap{UiEvent::KeyRepeat};
+  snap.key = keys::F12;
+  EXPECT_TRUE(km.translate(snap).empty());  // a held key does not repeat one-shot actions
+  UiEvent b{UiEvent::ButtonDown};
+  b.key = 0;
+  b.x = 10;
+  km.translate(b);
+  UiEvent m{UiEvent::PointerMove};
+  m.x = 30;
+  m.y = 0;
+  e = km.translate(m);
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].control, "camera.yaw");
+  EXPECT_NEAR(e[0].value, 5, 1e-9);
+  UiEvent mid{UiEvent::ButtonDown};
+  mid.key = 2;
+  mid.x = 12;
+  mid.y = 34;
+  e = km.translate(mid);
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].control, "focus.pick");
+  EXPECT_TRUE(km.pick_at_pointer());
+  EXPECT_EQ(km.pick_y(), 34);
+}
+
+TEST(JetsonReport, ParsesNvpmodelAndFlagsLowPowerModes) {
+  JetsonPower maxn = parse_nvpmodel_query("NV Power Mode: MAXN\n0\n");
+  EXPECT_TRUE(maxn.is_jetson);
+  EXPECT_EQ(maxn.mode_name, "MAXN");
+  EXPECT_EQ(maxn.mode_id, 0);
+  EXPECT_TRUE(maxn.max_mode);
+  JetsonPower low = parse_nvpmodel_query("NVPM WARN: something\nNV Power Mode: 15W\n2\n");
+  EXPECT_EQ(low.mode_name, "15W");
+  EXPECT_EQ(low.mode_id, 2);
+  EXPECT_FALSE(low.max_mode);
+  EXPECT_FALSE(parse_nvpmodel_query("command not found").is_jetson);
+}
+
+}  // namespace
+}  // namespace fdvr
