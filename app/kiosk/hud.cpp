@@ -32,7 +32,7 @@ void depth_gauge(const HudModel& m, float width, float height) {
   const float fx = x_of(m.focus_mm);
   dl->AddLine(ImVec2(fx, p.y - 2), ImVec2(fx, p.y + height + 2), IM_COL32(255, 230, 60, 255), 3.f);
   ImGui::Dummy(ImVec2(width, height));
-  ImGui::Text("near %.0f   far %.0f mm", lo, hi);
+  ImGui::Text("depth %.0f..%.0f mm", lo, hi);
 }
 
 }  // namespace
@@ -72,7 +72,12 @@ void Hud::draw(const HudModel& m, int w, int h, double dt_s) {
   ImGuiIO& io = ImGui::GetIO();
   io.DisplaySize = ImVec2(float(w), float(h));
   io.DeltaTime = float(std::max(dt_s, 1e-4));
+  // Large type, but never so large that the panels cannot fit a small window.
+  io.FontGlobalScale = float(std::min(1.0, std::min(h / 22.0, w / 30.0) / font_px_));
   ImGui_ImplOpenGL3_NewFrame();
+  // Auto-sized ImGui windows stay hidden in their first frame while they measure themselves: lay the first
+  // frame out twice so even a one-frame screenshot shows the HUD.
+  for (int pass = first_ ? 0 : 1; pass < 2; ++pass) {
   ImGui::NewFrame();
   const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
                                  ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
@@ -80,11 +85,12 @@ void Hud::draw(const HudModel& m, int w, int h, double dt_s) {
   const float margin = float(font_px_) * 0.5f;
   ImGui::SetNextWindowBgAlpha(0.6f);
   ImGui::SetNextWindowPos(ImVec2(margin, margin));
-  ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(float(w) * 0.45f, float(h) - 2 * margin));
   ImGui::Begin("lens", nullptr, flags);
   ImGui::Text("Focus %.1f mm%s%s", m.focus_mm, m.focus_locked ? "  [LOCK]" : "", m.sweeping ? "  [SWEEP]" : "");
-  ImGui::Text("Aperture %.1f mm   band +/-%.1f mm", m.aperture_mm, m.half_range_mm);
-  depth_gauge(m, std::max(200.f, float(font_px_) * 14.f), float(font_px_) * 0.9f);
+  ImGui::Text("Aperture %.1f mm", m.aperture_mm);
+  ImGui::Text("Band +/-%.1f mm", m.half_range_mm);
+  const float em = ImGui::GetFontSize();
+  depth_gauge(m, em * 11.f, em * 0.9f);
   ImGui::Separator();
   ImGui::Text("TFBB materials (blur n)%s", m.preset.empty() ? "" : "");
   for (const HudMaterial& mat : m.materials)
@@ -97,12 +103,14 @@ void Hud::draw(const HudModel& m, int w, int h, double dt_s) {
 
   ImGui::SetNextWindowBgAlpha(0.6f);
   ImGui::SetNextWindowPos(ImVec2(float(w) - margin, margin), ImGuiCond_Always, ImVec2(1.f, 0.f));
-  ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(float(w) * 0.45f, float(h) - 2 * margin));
   ImGui::Begin("frame", nullptr, flags);
-  ImGui::Text("%.1f ms/frame (render %.1f)", m.frame_ms, m.render_ms);
-  ImGui::Text("%dx%d  scale %.2f  step x%.1f", m.image_w, m.image_h, m.scale, m.step_factor);
+  ImGui::Text("frame %.1f ms", m.frame_ms);
+  ImGui::Text("render %.1f ms", m.render_ms);
+  ImGui::Text("%dx%d x%.2f", m.image_w, m.image_h, m.scale);
+  ImGui::Text("step x%.1f", m.step_factor);
   ImGui::Text("%s", m.state.c_str());
-  ImGui::Text("yaw %.0f  pitch %.0f  roll %.0f  zoom %.2f", m.yaw, m.pitch, m.roll, m.zoom);
+  ImGui::Text("yaw %.0f pitch %.0f", m.yaw, m.pitch);
+  ImGui::Text("roll %.0f zoom %.2f", m.roll, m.zoom);
   ImGui::Text("%s", m.backend.c_str());
   for (const HudDevice& d : m.devices) ImGui::Text("%s: %s", d.name.c_str(), d.state.c_str());
   ImGui::End();
@@ -114,6 +122,9 @@ void Hud::draw(const HudModel& m, int w, int h, double dt_s) {
     ImGui::Text("%s", m.message.c_str());
     ImGui::End();
   }
+  if (pass == 0) ImGui::EndFrame();
+  }
+  first_ = false;
   ImGui::Render();
   glViewport(0, 0, w, h);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());

@@ -48,6 +48,7 @@ class Hud {
 
  private:
   double font_px_;
+  bool first_ = true;
 };
 
 }  // namespace fdvr

@@ -338,14 +338,14 @@ HudModel Kiosk::hud_model() const {
   m.edge = format_value(*controls_.find("edge.color"), controls_.value("edge.color"));
   const int p = int(controls_.value("preset.index"));
   m.preset = p < 0 ? (view_->base().tf_preset.empty() ? "scene TF" : view_->base().tf_preset) : preset_names()[size_t(p)];
-  m.devices.push_back({"keyboard/mouse", display_->kind() == DisplayKind::Window ? "connected" : "n/a"});
+  m.devices.push_back({"keys/mouse", display_->kind() == DisplayKind::Window ? "on" : "n/a"});
   if (script_.active()) m.devices.push_back({"script", script_.finished() ? "ended" : "playing"});
   if (demo_active_) m.devices.push_back({"demo", "playing (any input stops it)"});
 #if FOCUSDVR_HAVE_INPUT
   if (hub_)
     for (const DeviceStatus& d : hub_->device_status()) m.devices.push_back({d.name, to_string(d.state)});
 #endif
-  m.backend = backend_ + ": " + renderer_->device_name();
+  m.backend = renderer_->device_name();
   m.frame_ms = frame_ms_;
   m.render_ms = render_ms_;
   m.scale = level_.scale;
@@ -355,9 +355,9 @@ HudModel Kiosk::hud_model() const {
   m.image_h = params_.camera.height;
   const int refine = std::max(cfg_.refine_frames, view_->base().quality.frames);
   char st[96];
-  if (sweep_.running() || accumulated_ == 0) std::snprintf(st, sizeof st, "moving (adaptive quality)");
+  if (sweep_.running() || accumulated_ == 0) std::snprintf(st, sizeof st, "moving");
   else if (accumulated_ < refine) std::snprintf(st, sizeof st, "refining %d/%d", accumulated_, refine);
-  else std::snprintf(st, sizeof st, "converged (%d frames), idle", accumulated_);
+  else std::snprintf(st, sizeof st, "converged %d, idle", accumulated_);
   m.state = st;
   if (now_ns() < message_until_ns_) m.message = message_;
   return m;
