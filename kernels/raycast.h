@@ -174,9 +174,11 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
       kr = p.patient_to_index.vector(p.camera.right) * p.camera.pixel_pitch;
       ku = p.patient_to_index.vector(p.camera.up) * p.camera.pixel_pitch;
     }
+    // Segment boundaries come from the index alone, b(s) = (kf + s + jitter - 1/2) * step, so neighbouring
+    // segments share their boundary float exactly and the lengths telescope to t1 - t0 even 10^4 steps out.
+    const float shift = jitter - 0.5f;
     for (int s = 0; s < p.max_steps; ++s) {
-      float tc = (kf + float(s) + jitter) * step;
-      float ta = maxf(tc - h, ray.t0), tb = minf(tc + h, ray.t1);
+      float ta = maxf((kf + float(s) + shift) * step, ray.t0), tb = minf((kf + float(s + 1) + shift) * step, ray.t1);
       if (ta >= ray.t1) break;
       if (!(tb > ta)) continue;
       float ds = tb - ta, t = 0.5f * (ta + tb);

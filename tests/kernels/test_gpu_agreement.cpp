@@ -28,9 +28,10 @@ Diff compare(const Image& a, const Image& b) {
   return d;
 }
 
-void require_cuda() {
+// GTEST_SKIP only leaves the function it is written in, so each test calls it itself with this reason.
+std::string cuda_missing() {
   std::string why;
-  if (!cuda_backend_available(&why)) GTEST_SKIP() << "no CUDA backend: " << why;
+  return cuda_backend_available(&why) ? std::string() : "no CUDA backend: " + why;
 }
 
 // The 3D texture's trilinear weights have 8 fractional bits (CUDA programming guide, texture fetching), so
@@ -55,7 +56,7 @@ void expect_agree(const char* name, const std::string& scene, const std::vector<
 }
 
 TEST(CpuVsCuda, FullFocusAndEveryBlurMode) {
-  require_cuda();
+  if (std::string why = cuda_missing(); !why.empty()) GTEST_SKIP() << why;
   const std::string s = test::kSmallAngio;
   expect_agree("full focus", s, {"quality.width=128", "quality.height=128"});
   expect_agree("full focus + shading", s, {"quality.width=128", "quality.height=128", "effects.shading=true"});
@@ -67,7 +68,7 @@ TEST(CpuVsCuda, FullFocusAndEveryBlurMode) {
 }
 
 TEST(CpuVsCuda, ProgressiveFramesAgree) {
-  require_cuda();
+  if (std::string why = cuda_missing(); !why.empty()) GTEST_SKIP() << why;
   std::vector<std::string> o = {"quality.width=96", "quality.height=96", "effects.dof=\"stochastic\""};
   Image cpu = test::render_scene(test::kSmallAngio, o, Backend::Cpu, 8).image;
   Image gpu = test::render_scene(test::kSmallAngio, o, Backend::Cuda, 8).image;

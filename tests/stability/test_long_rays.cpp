@@ -67,15 +67,11 @@ TEST(LongRays, SamplePositionsFollowIndexTimesStep) {
   EXPECT_NEAR(r.image.pixels[0].x, first / 1000.0, 2e-5) << "first opaque sample at index " << first;
 }
 
-// KNOWN DEFECT (renderer, kernels/raycast.h), disabled until fixed: each step's segment [tc - h, tc + h] is
-// clipped and its length computed from tc separately, so the lengths of neighbouring segments do not share
-// their boundary: each is off by up to ~ulp(t) and the sum of 10^4 lengths misses L by up to 10^4 ulp(t).
-// At t ~ 1000 mm with 0.01 mm steps the homogeneous box is off by 3.6e-4 (step 0.01) and 1.4e-3 (0.0125)
-// in alpha, where the design promises exp(-sigma L) "to float precision at any step". Fix: compute each
-// segment's ends from its own index, ta = max((kf + s + jitter - 0.5) * step, t0) and tb from index s + 1 the
-// same way, so consecutive boundaries are the same floats and the lengths telescope to t1 - t0 (Sterbenz: the
-// differences are exact). Run with --gtest_also_run_disabled_tests.
-TEST(LongRays, DISABLED_SegmentLengthsTelescopeFarFromTheCamera) {
+// Segment lengths must telescope: were each step's segment [tc - h, tc + h] computed from its centre, neighbouring
+// segments would not share their boundary float, and the sum of 10^4 lengths would miss L by up to 10^4 ulp(t)
+// (at t ~ 1000 mm with 0.01 mm steps: 3.6e-4 and 1.4e-3 in alpha, found by this test). The renderer computes both
+// ends of a segment from the step index, so the lengths add up to t1 - t0.
+TEST(LongRays, SegmentLengthsTelescopeFarFromTheCamera) {
   Volume v = box_volume({4, 4, 100}, {4, 4, 1});
   TransferTable t = constant_sigma_table(0.01);
   const double s = table_sigma_at(t, 1.f);
