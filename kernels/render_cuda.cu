@@ -203,6 +203,11 @@ class CudaRenderer final : public Renderer {
 
   int frames_accumulated() const override { return frames_; }
 
+  const void* device_frame(float* scale) override {
+    if (scale) *scale = frames_ > 0 ? 1.f / float(frames_) : 0.f;
+    return sum_.ptr;  // frame 0 writes sum = frame, so one buffer serves both cases
+  }
+
   void read_image(Image& out) override {
     out.width = width_;
     out.height = height_;

@@ -27,6 +27,7 @@ class Renderer {
   virtual ~Renderer() = default;
   virtual Backend backend() const = 0;
   virtual std::string device_name() const = 0;
+  // The volume must outlive its use by the renderer (the CPU backend reads it in place).
   virtual void set_volume(const Volume& volume) = 0;
   virtual void set_transfer(const TransferTable& table) = 0;
 
@@ -38,6 +39,13 @@ class Renderer {
   virtual double render_fetch_only(const RenderParams& p, uint64_t* steps) = 0;
   virtual int frames_accumulated() const = 0;
   virtual void read_image(Image& out) = 0;
+  // Zero-copy presentation: the device address of the accumulated image (width * height float4, RGBA, top row
+  // first; multiply by *scale = 1 / frames to get the mean), valid until the next render call. nullptr on the
+  // CPU backend, which presents through read_image.
+  virtual const void* device_frame(float* scale) {
+    (void)scale;
+    return nullptr;
+  }
 };
 
 // Throws std::runtime_error naming the problem when the backend is not built or no device is present.
