@@ -51,6 +51,22 @@ double EmptySpaceMap::build_occupancy(const TransferTable& t, float dilate_voxel
     int c = std::min(size - 1, int(std::floor(std::clamp((hi_[b] - t.v0) * scale, 0.f, float(size - 1)))) + 1);
     visible[b] = prefix[size_t(c) + 1] - prefix[size_t(a)] > 0;
   }
+  Int3 bmin{bricks_.x, bricks_.y, bricks_.z}, bmax{-1, -1, -1};
+  for (int z = 0; z < bricks_.z; ++z)
+    for (int y = 0; y < bricks_.y; ++y)
+      for (int x = 0; x < bricks_.x; ++x)
+        if (visible[(size_t(z) * size_t(bricks_.y) + size_t(y)) * size_t(bricks_.x) + size_t(x)]) {
+          bmin = {std::min(bmin.x, x), std::min(bmin.y, y), std::min(bmin.z, z)};
+          bmax = {std::max(bmax.x, x), std::max(bmax.y, y), std::max(bmax.z, z)};
+        }
+  if (bmax.x < 0) {
+    visible_lo_ = {1.f, 1.f, 1.f};  // nothing visible: an empty box
+    visible_hi_ = {0.f, 0.f, 0.f};
+  } else {
+    visible_lo_ = {float(bmin.x * kBrickSize) - 0.5f, float(bmin.y * kBrickSize) - 0.5f, float(bmin.z * kBrickSize) - 0.5f};
+    visible_hi_ = {float((bmax.x + 1) * kBrickSize) - 0.5f, float((bmax.y + 1) * kBrickSize) - 0.5f,
+                   float((bmax.z + 1) * kBrickSize) - 0.5f};
+  }
   dilation_ = dilate_voxels;
   const int r = dilate_voxels > 0.f ? int(std::ceil(dilate_voxels / float(kBrickSize))) : 0;
   if (r == 0) {

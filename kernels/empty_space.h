@@ -19,6 +19,9 @@ constexpr int kBrickSize = 8;
 struct SkipGridView {
   const uint8_t* occupied = nullptr;  // 1 = may hold visible samples; nullptr = skipping off
   Int3 bricks;
+  // Index-space box around everything the TF makes visible (plus the blur reach when blurring): rays march only
+  // through it. lo > hi when nothing is visible.
+  Vec3 visible_lo, visible_hi;
 };
 
 FDVR_HD FDVR_INLINE bool brick_occupied(const SkipGridView& g, Vec3 x) {
@@ -62,6 +65,13 @@ class EmptySpaceMap {
   Int3 bricks() const { return bricks_; }
   float dilation() const { return dilation_; }
   double occupied_fraction() const;
+  // The visible box (brick-aligned, index space, cell-centred bounds) of the undilated occupancy.
+  Vec3 visible_lo() const { return visible_lo_; }
+  Vec3 visible_hi() const { return visible_hi_; }
+  SkipGridView view(float reach) const {
+    Vec3 r{reach, reach, reach};
+    return {occupied_.data(), bricks_, visible_lo_ - r, visible_hi_ + r};
+  }
 
  private:
   Int3 bricks_;
@@ -69,6 +79,7 @@ class EmptySpaceMap {
   std::vector<uint8_t> occupied_;
   float dilation_ = -1.f;
   bool valid_ = false;
+  Vec3 visible_lo_, visible_hi_;
   double last_build_ms_ = 0.0;
 };
 

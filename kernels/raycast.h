@@ -167,6 +167,19 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
     // per-pixel jitter), never a running sum, so long rays do not drift and neighbouring rays share depth shells.
     float jitter = p.jitter ? float(hash_u32(pixel ^ hash_u32(p.seed * 0x632be5abu)) >> 8) * (1.f / 16777216.f) : 0.f;
     float kf = ceilf((ray.t0 - h) / step - jitter);
+    // Crop to the TF-visible box: steps before it or after it would all be transparent. Segments are still
+    // clipped to the ray's own interval, so the samples that remain are exactly those of the uncropped ray.
+    float t_end = ray.t1;
+    if (skip.occupied) {
+      Ray vis = ray;
+      clip_to_box(vis, skip.visible_lo, skip.visible_hi);
+      if (!(vis.t1 > vis.t0)) {
+        float rest = 1.f - acc.w;
+        return {rest * p.background.x, rest * p.background.y, rest * p.background.z, rest * p.background.w};
+      }
+      kf = maxf(kf, floorf(vis.t0 / step - jitter + 0.5f));  // the segment that holds vis.t0
+      t_end = vis.t1;
+    }
     Mwc rng = make_ray_rng(pixel, p.frame, p.seed);
     KernelWindow window;
     Vec3 kr{}, ku{};  // index-space image-plane axes scaled by the pixel pitch
@@ -179,7 +192,7 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
     const float shift = jitter - 0.5f;
     for (int s = 0; s < p.max_steps; ++s) {
       float ta = maxf((kf + float(s) + shift) * step, ray.t0), tb = minf((kf + float(s + 1) + shift) * step, ray.t1);
-      if (ta >= ray.t1) break;
+      if (ta >= t_end) break;
       if (!(tb > ta)) continue;
       float ds = tb - ta, t = 0.5f * (ta + tb);
       Vec3 x = ray.origin_i + ray.dir_i * t;

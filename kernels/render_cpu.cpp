@@ -55,8 +55,9 @@ class CpuRenderer final : public Renderer {
     const KernelVariant variant = select_variant(p);
     SkipGridView skip;
     if (p.empty_space_skipping) {
-      skip_map_.update(table_, variant.sampling != KernelSampling::None ? p.blur_reach_index : 0.f);
-      skip = {skip_map_.occupancy().data(), skip_map_.bricks()};
+      const float reach = variant.sampling != KernelSampling::None ? p.blur_reach_index : 0.f;
+      skip_map_.update(table_, reach);
+      skip = skip_map_.view(reach);
     }
     dispatch_variant(variant, [&](auto k, auto dof, auto tfbb, auto shade) {
       constexpr KernelSampling K = decltype(k)::value;

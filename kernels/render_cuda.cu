@@ -158,9 +158,11 @@ class CudaRenderer final : public Renderer {
     const KernelVariant variant = select_variant(p);
     SkipGridView skip;
     if (p.empty_space_skipping) {
-      if (skip_map_.update(table_, variant.sampling != KernelSampling::None ? p.blur_reach_index : 0.f))
+      const float reach = variant.sampling != KernelSampling::None ? p.blur_reach_index : 0.f;
+      if (skip_map_.update(table_, reach))
         occupancy_.upload(skip_map_.occupancy().data(), skip_map_.occupancy().size());
-      skip = {occupancy_.ptr, skip_map_.bricks()};
+      skip = skip_map_.view(reach);
+      skip.occupied = occupancy_.ptr;
     }
     dim3 block(16, 8), grid((W + 15) / 16, (H + 7) / 8);
     check(cudaEventRecord(start_), "cudaEventRecord");

@@ -142,3 +142,37 @@ TEST(KernelPoints, LieOnTheNeighbourPixelRaysAndReflectThroughTheSamplePoint) {
 
 }  // namespace
 }  // namespace fdvr
+
+namespace fdvr {
+namespace {
+
+TEST(EmptySpaceSkipping, NeverChangesADeterministicImage) {
+  // Every skipped sample has opacity exactly 0, so full focus and the full kernel are bit-identical with and without
+  // skipping (the stochastic methods draw their permutations on fewer steps, so only their statistics agree).
+  for (std::vector<std::string> o : {std::vector<std::string>{"effects.shading=true"},
+                                     {"effects.dof=\"full-kernel\"", "lens.aperture_mm=60"},
+                                     {"effects.dof=\"full-kernel\"", "lens.aperture_mm=0", "effects.tfbb=true"},
+                                     {"clip.crop_min=[0.2, 0.1, 0.3]"}}) {
+    std::vector<std::string> on = o, off = o;
+    off.push_back("quality.empty_space_skipping=false");
+    test::Rendered a = test::render_scene(test::kSmallAngio, on), b = test::render_scene(test::kSmallAngio, off);
+    EXPECT_TRUE(test::bit_identical(a.image, b.image)) << o[0];
+    EXPECT_LE(a.stats.steps, b.stats.steps) << o[0];
+    // Without blur it must skip a lot on the phantom (with a wide aperture the blur reach may cover everything).
+    if (o[0].find("full-kernel") == std::string::npos)
+      EXPECT_LT(a.stats.steps, b.stats.steps * 3 / 4) << "skipping must skip empty space (" << o[0] << ")";
+  }
+}
+
+TEST(EmptySpaceSkipping, StochasticStatisticsAreUnchanged) {
+  std::vector<std::string> o = {"effects.dof=\"stochastic\"", "lens.aperture_mm=60"};
+  std::vector<std::string> gt = {"effects.dof=\"full-kernel\"", "lens.aperture_mm=60"};
+  Image truth = test::render_scene(test::kSmallAngio, gt).image;
+  Image on = test::render_scene(test::kSmallAngio, o, Backend::Cpu, 16).image;
+  o.push_back("quality.empty_space_skipping=false");
+  Image off = test::render_scene(test::kSmallAngio, o, Backend::Cpu, 16).image;
+  EXPECT_NEAR(test::rmse(on, truth), test::rmse(off, truth), 0.15 * test::rmse(off, truth));
+}
+
+}  // namespace
+}  // namespace fdvr
