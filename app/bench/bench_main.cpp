@@ -2,6 +2,7 @@
 // sizes and backends, with the machine's own fetch-only ceiling measured in the same run.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <sstream>
@@ -30,7 +31,8 @@ int run(int argc, char** argv) {
   fdvr::BenchOptions o;
   o.scene_dir = FOCUSDVR_BENCH_SCENES;
   std::string scenes = "phantom-thesis,ct-angio-avm,engine,bonsai,phantom-large";
-  std::string methods = "full-focus,stochastic,random,stochastic-no-reflection,full-kernel,progressive-stochastic";
+  std::string methods =
+      "full-focus,stochastic,random,stochastic-no-reflection,full-kernel,progressive-stochastic,full-pipeline";
   std::string progressive = "1,2,4,8,16", sizes = "512x512,1920x1080", backends = "cpu,cuda";
   std::string cpu_window = "full", gpu_window = "full";
   bool quick = false, quiet = false;
@@ -38,7 +40,7 @@ int run(int argc, char** argv) {
   app.add_option("--scene-dir", o.scene_dir, "folder of the bench's scene files");
   app.add_option("--data", o.data_dir, "shared data folder that relative volume sources are resolved against");
   app.add_option("--methods", methods, "comma-separated: full-focus, stochastic, random, stochastic-no-reflection, "
-                                       "full-kernel, progressive-stochastic");
+                                       "full-kernel, progressive-stochastic, full-pipeline (DoF + TFBB + FBCC)");
   app.add_option("--progressive", progressive, "frame counts k of progressive-stochastic, comma-separated");
   app.add_option("--sizes", sizes, "comma-separated image sizes WIDTHxHEIGHT");
   app.add_option("--backends", backends, "comma-separated: cpu, cuda (cuda is skipped with a note when absent)");
@@ -86,19 +88,31 @@ int run(int argc, char** argv) {
   std::string cmd;
   for (int i = 0; i < argc; ++i) cmd += (i ? " " : "") + std::string(i ? argv[i] : "focusdvr-bench");
   fdvr::MachineInfo machine = fdvr::probe_machine();
-  report = fdvr::run_bench(o);
-  machine.devices = report.machine.devices;
   report.machine = machine;
-  if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
-    char line[128] = {0};
-    if (std::fgets(line, sizeof line, f)) report.machine.load_after = std::string(line, std::strcspn(line, "\n"));
-    std::fclose(f);
-  }
   report.command_line = cmd;
   if (o.cpu_window.width > 0)
     report.notes.push_back("CPU cells render the central " + cpu_window + " window of each image (2-core budget; "
                            "the full kernel costs up to n_max^2 fetches per step)");
-  int plots = fdvr::write_report(report, o.out_dir);
+  // Scene by scene, rewriting the report after each, so a run stopped by a time limit keeps what it measured.
+  int plots = 0;
+  for (const std::string& scene : o.scenes) {
+    fdvr::BenchOptions one = o;
+    one.scenes = {scene};
+    fdvr::BenchReport part = fdvr::run_bench(one);
+    for (const auto& d : part.machine.devices)
+      if (std::find(report.machine.devices.begin(), report.machine.devices.end(), d) == report.machine.devices.end())
+        report.machine.devices.push_back(d);
+    report.notes.insert(report.notes.end(), part.notes.begin(), part.notes.end());
+    report.cells.insert(report.cells.end(), part.cells.begin(), part.cells.end());
+    report.ratios.insert(report.ratios.end(), part.ratios.begin(), part.ratios.end());
+    report.overheads.insert(report.overheads.end(), part.overheads.begin(), part.overheads.end());
+    if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
+      char line[128] = {0};
+      if (std::fgets(line, sizeof line, f)) report.machine.load_after = std::string(line, std::strcspn(line, "\n"));
+      std::fclose(f);
+    }
+    plots = fdvr::write_report(report, o.out_dir);
+  }
   std::fprintf(stderr, "focusdvr-bench: %zu cells, %d plots, report in %s\n", report.cells.size(), plots, out.c_str());
   return 0;
 }

@@ -131,7 +131,9 @@ std::string report_json(const BenchReport& r) {
                       {"rendered", size_json(q.rendered)}, {"full_focus_ms", q.full_focus_ms},
                       {"stochastic_ms", q.stochastic_ms}, {"full_kernel_ms", q.full_kernel_ms},
                       {"dof_share_of_full_focus", q.dof_share_of_full_focus},
-                      {"stochastic_over_full_kernel", q.stochastic_over_full_kernel}});
+                      {"stochastic_over_full_kernel", q.stochastic_over_full_kernel},
+                      {"full_pipeline_ms", q.full_pipeline_ms},
+                      {"full_pipeline_share_of_dof", q.full_pipeline_share_of_dof}});
   j["ratios"] = ratios;
   nlohmann::json oh = nlohmann::json::array();
   for (const OverheadRecord& o : r.overheads)
@@ -169,14 +171,17 @@ std::string report_markdown(const BenchReport& r) {
   s << "\n(*: steps counted by the fetch-only kernel for the same rays, no early termination: an upper bound.)\n";
   if (!r.ratios.empty()) {
     s << "\n## The thesis's ratios\n\nDoF share = full-focus ms / stochastic ms (thesis: 40-75%, 50.1% on 256^3); "
-         "speed-up = full-kernel ms / stochastic ms (thesis: 268x).\n\n";
-    s << "| scene | backend | image | rendered | full focus ms | stochastic ms | full kernel ms | DoF share % | stochastic / full kernel |\n";
-    s << "|---|---|---|---|---:|---:|---:|---:|---:|\n";
+         "speed-up = full-kernel ms / stochastic ms (thesis: 268x); pipeline share = stochastic ms / full-pipeline "
+         "(DoF + TFBB + FBCC) ms (thesis: 60-75%).\n\n";
+    s << "| scene | backend | image | rendered | full focus ms | stochastic ms | full kernel ms | DoF share % | stochastic / full kernel | pipeline share % |\n";
+    s << "|---|---|---|---|---:|---:|---:|---:|---:|---:|\n";
     for (const RatioRecord& q : r.ratios)
       s << "| " << q.scene << " | " << q.backend << " | " << size_text(q.image) << " | " << size_text(q.rendered)
-        << " | " << fmt(q.full_focus_ms, 2) << " | " << fmt(q.stochastic_ms, 2) << " | " << fmt(q.full_kernel_ms, 2)
+        << " | " << (q.full_focus_ms > 0 ? fmt(q.full_focus_ms, 2) : "") << " | " << fmt(q.stochastic_ms, 2) << " | "
+        << (q.full_kernel_ms > 0 ? fmt(q.full_kernel_ms, 2) : "")
         << " | " << (q.dof_share_of_full_focus > 0 ? fmt(100.0 * q.dof_share_of_full_focus, 1) : "") << " | "
-        << (q.stochastic_over_full_kernel > 0 ? fmt(q.stochastic_over_full_kernel, 1) + "x" : "") << " |\n";
+        << (q.stochastic_over_full_kernel > 0 ? fmt(q.stochastic_over_full_kernel, 1) + "x" : "") << " | "
+        << (q.full_pipeline_share_of_dof > 0 ? fmt(100.0 * q.full_pipeline_share_of_dof, 1) : "") << " |\n";
   }
   if (!r.overheads.empty()) {
     s << "\n## Variant overhead\n\nA full-focus frame through the plain variant against the same frame with every "

@@ -20,7 +20,7 @@ namespace fdvr {
 namespace {
 
 const std::vector<std::string> kMethodNames = {"full-focus", "stochastic", "random", "stochastic-no-reflection",
-                                               "full-kernel", "progressive-stochastic"};
+                                               "full-kernel", "progressive-stochastic", "full-pipeline"};
 
 std::string read_text(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
@@ -118,6 +118,8 @@ std::vector<BenchMethod> parse_methods(const std::vector<std::string>& names, co
         if (k < 1 || k > 65536) throw InputError("progressive frame count " + std::to_string(k) + " is not in 1..65536");
         out.push_back({n, "stochastic", k});
       }
+    } else if (n == "full-pipeline") {
+      out.push_back({n, "stochastic", 1, true});
     } else {
       out.push_back({n, n == "full-focus" ? "off" : n, 1});
     }
@@ -180,9 +182,13 @@ BenchReport run_bench(const BenchOptions& o) {
         Scene sized = scene;
         sized.quality.width = size.width;
         sized.quality.height = size.height;
-        auto params_for = [&](const std::string& dof_mode) {
+        auto params_for = [&](const std::string& dof_mode, bool full_pipeline = false) {
           Scene s = sized;
           s.effects.dof = dof_mode;
+          if (full_pipeline) {
+            s.effects.tfbb = true;
+            s.effects.fbcc = FbccMode::GradientRedBlue;
+          }
           RenderParams p = build_render_params(s, volume);
           apply_window(p, window);
           return p;
@@ -234,7 +240,7 @@ BenchReport run_bench(const BenchOptions& o) {
           CellRecord c = base;
           c.method = m.name;
           c.frames = m.frames;
-          RenderParams p = params_for(m.dof_mode);
+          RenderParams p = params_for(m.dof_mode, m.full_pipeline);
           c.variant = select_variant(p).name();
           blur_levels_at_faces(p, volume, c.n_near, c.n_far);
           const bool gt = m.name == "full-kernel";
@@ -282,7 +288,7 @@ BenchReport run_bench(const BenchOptions& o) {
         }
         if (reference >= 0) {
           for (size_t i = 0; i < cells.size(); ++i) {
-            if (int(i) == reference) continue;
+            if (int(i) == reference || o.methods[i].full_pipeline) continue;
             cells[i].has_error = true;
             cells[i].psnr_db = psnr_db(images[i], images[size_t(reference)]);
             cells[i].ssim = ssim(images[i], images[size_t(reference)]);
@@ -299,11 +305,13 @@ BenchReport run_bench(const BenchOptions& o) {
           if (c.method == "full-focus") ratio.full_focus_ms = c.ms_median;
           if (c.method == "stochastic") ratio.stochastic_ms = c.ms_median;
           if (c.method == "full-kernel") ratio.full_kernel_ms = c.ms_median;
+          if (c.method == "full-pipeline") ratio.full_pipeline_ms = c.ms_median;
           report.cells.push_back(c);
         }
         if (ratio.stochastic_ms > 0) {
           if (ratio.full_focus_ms > 0) ratio.dof_share_of_full_focus = ratio.full_focus_ms / ratio.stochastic_ms;
           if (ratio.full_kernel_ms > 0) ratio.stochastic_over_full_kernel = ratio.full_kernel_ms / ratio.stochastic_ms;
+          if (ratio.full_pipeline_ms > 0) ratio.full_pipeline_share_of_dof = ratio.stochastic_ms / ratio.full_pipeline_ms;
           report.ratios.push_back(ratio);
         }
 
@@ -311,17 +319,22 @@ BenchReport run_bench(const BenchOptions& o) {
           // Plain full focus against the same frame with every feature switched on but inactive: DoF on with
           // an in-focus band wider than the volume (every sample n = 1), TFBB on with every material at blur 1,
           // FBCC none. And DoF on with aperture 0, which the dispatcher must turn into the plain variant.
+          // Built through the scene, as a user's scene with these settings would be: build_render_params then
+          // sizes the blur margin and the skipping dilation from the blur that really occurs (none).
           Scene inactive = sized;
           for (Material& mat : inactive.tf.materials) mat.blur = 1;
+          inactive.effects.dof = "stochastic";
+          inactive.effects.tfbb = true;
+          inactive.effects.fbcc = FbccMode::None;
+          inactive.lens.half_range_mm = 1e7f;  // the scene format's largest in-focus band: every sample n = 1
+          if (!(inactive.lens.aperture_mm > 0.f)) inactive.lens.aperture_mm = 40.f;
           TransferTable inactive_table = build_transfer_table(inactive, volume);
-          RenderParams full = params_for("stochastic");
-          full.tfbb = true;
-          full.fbcc = FbccMode::None;
-          full.lens.half_range_mm = 1e30f;
-          if (!(full.lens.aperture_mm > 0.f)) full.lens.aperture_mm = 40.f;
-          RenderParams dispatch = params_for("stochastic");
-          dispatch.lens.aperture_mm = 0.f;
-          dispatch.blur_margin_index = 0.f;
+          RenderParams full = build_render_params(inactive, volume);
+          apply_window(full, window);
+          Scene zero = inactive;
+          zero.lens.aperture_mm = 0.f;
+          RenderParams dispatch = build_render_params(zero, volume);
+          apply_window(dispatch, window);
           renderer->set_transfer(inactive_table);
           OverheadRecord oh;
           oh.scene = name;

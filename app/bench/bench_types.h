@@ -11,9 +11,10 @@ namespace fdvr {
 // A method of the matrix: a DoF sampling mode and how many progressive frames are averaged.
 struct BenchMethod {
   std::string name;      // full-focus | stochastic | random | stochastic-no-reflection | full-kernel |
-                         // progressive-stochastic | fetch-only
+                         // progressive-stochastic | full-pipeline | fetch-only
   std::string dof_mode;  // the scene's effects.dof value
   int frames = 1;
+  bool full_pipeline = false;  // also TFBB (the scene's blur levels) and FBCC gradient red-blue: no error measured
 };
 
 struct ImageSize {
@@ -47,9 +48,10 @@ struct CellRecord {
 struct RatioRecord {
   std::string scene, backend;
   ImageSize image, rendered;
-  double full_focus_ms = 0, stochastic_ms = 0, full_kernel_ms = 0;
+  double full_focus_ms = 0, stochastic_ms = 0, full_kernel_ms = 0, full_pipeline_ms = 0;
   double dof_share_of_full_focus = 0;     // full-focus ms / stochastic ms (= DoF fps / full-focus fps)
   double stochastic_over_full_kernel = 0; // full-kernel ms / stochastic ms
+  double full_pipeline_share_of_dof = 0;  // stochastic ms / full-pipeline ms (thesis: 60-75%)
 };
 
 struct OverheadRecord {

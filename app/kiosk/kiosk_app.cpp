@@ -19,6 +19,7 @@
 #include "app/scene/scene_build.h"
 #include "controls.h"
 #include "focus_tools.h"
+#include "frame_transfer.h"
 #include "hud.h"
 #include "kernels/renderer.h"
 #include "keyboard_mouse.h"
@@ -78,6 +79,12 @@ double percentile(std::vector<double> v, double q) {
   return v[std::min(v.size() - 1, size_t(q * double(v.size() - 1) + 0.5))];
 }
 
+double mean_of(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0 : s / double(v.size());
+}
+
 std::string resolve_backend(const std::string& wanted) {
   if (wanted != "auto") return wanted;
   return cuda_backend_available() ? "cuda" : "cpu";
@@ -97,6 +104,7 @@ class Kiosk {
   void write_pending_snapshots();
   void save_image(const Image& img, const std::string& path, const char* what);
   SavedState saved_state() const { return {view_->base().origin, controls_.persisted_values()}; }
+  const Image& frame_image() { return transfer_->host_image(*renderer_); }
   HudModel hud_model() const;
   void dump_state() const;
 
@@ -106,6 +114,7 @@ class Kiosk {
   std::unique_ptr<GlPresenter> presenter_;
   std::unique_ptr<Hud> hud_;
   std::unique_ptr<Renderer> renderer_;
+  std::unique_ptr<FrameTransfer> transfer_;  // renderer -> presenter texture: zero-copy or upload
   std::string backend_;
   Volume volume_;
   std::unique_ptr<KioskView> view_;
@@ -124,7 +133,6 @@ class Kiosk {
   RenderParams params_;
   TransferTable table_;
   std::string table_key_;
-  Image image_;
   bool hud_visible_ = true;
   std::int64_t last_change_ns_ = 0, last_user_ns_ = 0, oldest_unpresented_ns_ = 0;
   int accumulated_ = 0;
@@ -135,6 +143,8 @@ class Kiosk {
   double frame_ms_ = 0, render_ms_ = 0;
   std::int64_t last_frame_ns_ = 0;
   std::vector<double> latencies_ms_;
+  std::vector<double> frame_times_ms_, render_times_ms_, transfer_times_ms_;  // per presented frame
+  double transfer_ms_ = 0;
   std::vector<std::uint8_t> screenshot_;
   int shot_w_ = 0, shot_h_ = 0;
   std::string message_;
@@ -169,7 +179,7 @@ void Kiosk::write_pending_snapshots() {
   for (; snapshots_pending_ > 0; --snapshots_pending_) {
     char name[64];
     std::snprintf(name, sizeof name, "/snapshot_%03d.png", snapshot_count_++);
-    save_image(image_, cfg_.snapshot_dir + name, "snapshot");
+    save_image(frame_image(), cfg_.snapshot_dir + name, "snapshot");
   }
 }
 
@@ -292,10 +302,8 @@ void Kiosk::render_frame(std::int64_t now) {
   render_ms_ = renderer_->render(params_, accumulate);
   accumulated_ = moving ? 0 : accumulated_ + 1;
   if (moving) quality_->update(level_, render_ms_);
-  renderer_->read_image(image_);
-  // TODO(renderer API): with a `render_to_device` entry point the CUDA backend would write straight into
-  // the presenter's texture through cuda_present.h; until then both backends upload from the host image.
-  presenter_->upload(image_);
+  // Zero-copy on the CUDA backend (device frame -> GL texture), else read_image + upload: frame_transfer.h.
+  transfer_ms_ = transfer_->transfer(*renderer_, *presenter_, params_.camera.width, params_.camera.height);
   presenter_->draw(display_->framebuffer(), dw, dh);
 
   const int refine = std::max(cfg_.refine_frames, scene.quality.frames);
@@ -303,7 +311,7 @@ void Kiosk::render_frame(std::int64_t now) {
   if (!opt_.frames_out_dir.empty()) {
     char name[64];
     std::snprintf(name, sizeof name, "/frame_%05ld.png", frames_);
-    write_image(image_, opt_.frames_out_dir + name);
+    write_image(frame_image(), opt_.frames_out_dir + name);
   }
   if (converged_ || sweep_.running()) write_pending_snapshots();
   if (hud_visible_) {
@@ -373,6 +381,14 @@ void Kiosk::dump_state() const {
   j["converged"] = converged_;
   j["display"] = display_ ? display_->describe() : "";
   j["backend"] = backend_;
+  j["present"] = transfer_ ? transfer_->describe() : "";
+  auto stats = [](const std::vector<double>& v) {
+    return nlohmann::json{{"count", v.size()}, {"mean", mean_of(v)}, {"p50", percentile(v, 0.5)}, {"p99", percentile(v, 0.99)}};
+  };
+  // frame: present to present (the first frame has none); render: the backend's own timing; transfer:
+  // the device frame into the texture (zero-copy) or readback + upload.
+  j["timing_ms"] = {{"frame", stats(frame_times_ms_)}, {"render", stats(render_times_ms_)},
+                    {"transfer", stats(transfer_times_ms_)}};
   j["image"] = {params_.camera.width, params_.camera.height};
   j["latency_ms"] = {{"count", latencies_ms_.size()}, {"p50", percentile(latencies_ms_, 0.5)},
                      {"p99", percentile(latencies_ms_, 0.99)}};
@@ -410,6 +426,7 @@ int Kiosk::run() {
   for (const std::string& w : warnings) spdlog::warn("{}", w);
 
   presenter_ = std::make_unique<GlPresenter>();
+  transfer_ = std::make_unique<FrameTransfer>(parse_present_mode(opt_.present), *renderer_);
   hud_ = std::make_unique<Hud>(cfg_.hud_font_px, cfg_.hud_font);
   hud_visible_ = cfg_.hud_visible;
   quality_ = std::make_unique<AdaptiveQuality>(cfg_.target_frame_ms, float(cfg_.min_scale), float(cfg_.max_step_factor));
@@ -521,6 +538,9 @@ int Kiosk::run() {
         oldest_unpresented_ns_ = 0;
       }
       frame_ms_ = last_frame_ns_ ? double(presented - last_frame_ns_) * 1e-6 : render_ms_;
+      if (last_frame_ns_) frame_times_ms_.push_back(frame_ms_);
+      render_times_ms_.push_back(render_ms_);
+      transfer_times_ms_.push_back(transfer_ms_);
       last_frame_ns_ = presented;
       ++frames_;
       if (!ready_sent) {
@@ -551,8 +571,10 @@ int Kiosk::run() {
       shot.pixels[i] = {px[i * 4] / 255.f, px[i * 4 + 1] / 255.f, px[i * 4 + 2] / 255.f, 1.f};
     save_image(shot, opt_.screenshot_path, "screenshot");
   }
-  if (auto_exit && !g_quit) save_image(image_, cfg_.snapshot_dir + "/focusdvr-headless.png", "converged frame");
+  if (auto_exit && !g_quit) save_image(frame_image(), cfg_.snapshot_dir + "/focusdvr-headless.png", "converged frame");
   dump_state();
+  if (transfer_) spdlog::info("present: {}; frame {:.2f} ms mean, render {:.2f} ms, transfer {:.2f} ms", transfer_->describe(),
+                              mean_of(frame_times_ms_), mean_of(render_times_ms_), mean_of(transfer_times_ms_));
   spdlog::info("{} frames; control-to-present latency p50 {:.1f} ms, p99 {:.1f} ms over {} updates", frames_,
                percentile(latencies_ms_, 0.5), percentile(latencies_ms_, 0.99), latencies_ms_.size());
   return 0;

@@ -23,6 +23,7 @@ struct KioskOptions {
   std::string frames_out_dir;          // every presented frame's rendered image (no HUD)
   std::string screenshot_path;         // the final framebuffer, HUD included (asked for explicitly)
   std::string study_path;              // study mode hook
+  std::string present = "auto";        // auto | zero-copy | upload (frame_transfer.h)
   long max_frames = 0;                 // 0: no limit
   bool keep_running = false;           // headless: do not exit after converging
   bool display_given = false;          // --display was on the command line

@@ -23,6 +23,8 @@ int run(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "kms", "window", "headless"}));
   app.add_option("--size", size, "window/headless size WIDTHxHEIGHT");
   app.add_option("--backend", backend, "cpu, cuda or auto")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
+  app.add_option("--present", o.present, "how frames reach the screen: auto (zero-copy with CUDA), zero-copy or upload")
+      ->check(CLI::IsMember({"auto", "zero-copy", "upload"}));
   app.add_option("--script", o.script_path, "timed control events to play (format: app/kiosk/script.h)");
   app.add_option("--replay", o.replay_paths, "input-hub capture to replay through the bindings (repeatable)");
   app.add_option("--dump-state", o.dump_state_path, "write the final control state and timings as JSON");

@@ -1,6 +1,23 @@
 # The kiosk's displays: headless EGL (always), GLFW window (FOCUSDVR_WINDOW), DRM/KMS (FOCUSDVR_KMS).
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(FDVR_EGL REQUIRED IMPORTED_TARGET GLOBAL egl glesv2)
+find_package(PkgConfig QUIET)
+if(PKG_CONFIG_FOUND)
+  pkg_check_modules(FDVR_EGL QUIET IMPORTED_TARGET GLOBAL egl glesv2)
+endif()
+if(NOT TARGET PkgConfig::FDVR_EGL)
+  # No pkg-config or no .pc files: a bare GPU machine with carried headers (FOCUSDVR_HEADERS_DIR) and only the
+  # runtime libraries, which FDVR_EGL_LIBRARY / FDVR_GLES_LIBRARY may name directly (e.g. libEGL.so.1).
+  find_path(FDVR_EGL_INCLUDE_DIR EGL/egl.h HINTS ${FOCUSDVR_HEADERS_DIR})
+  find_library(FDVR_EGL_LIBRARY NAMES EGL libEGL.so.1)
+  find_library(FDVR_GLES_LIBRARY NAMES GLESv2 libGLESv2.so.2)
+  if(NOT FDVR_EGL_INCLUDE_DIR OR NOT FDVR_EGL_LIBRARY OR NOT FDVR_GLES_LIBRARY)
+    message(FATAL_ERROR "EGL/GLES not found (include ${FDVR_EGL_INCLUDE_DIR}, libEGL ${FDVR_EGL_LIBRARY}, "
+      "libGLESv2 ${FDVR_GLES_LIBRARY}): install libegl-dev libgles-dev, or set FDVR_EGL_LIBRARY and FDVR_GLES_LIBRARY")
+  endif()
+  add_library(PkgConfig::FDVR_EGL INTERFACE IMPORTED GLOBAL)
+  set_target_properties(PkgConfig::FDVR_EGL PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${FDVR_EGL_INCLUDE_DIR}"
+    INTERFACE_LINK_LIBRARIES "${FDVR_EGL_LIBRARY};${FDVR_GLES_LIBRARY}")
+  message(STATUS "EGL/GLES without pkg-config: ${FDVR_EGL_LIBRARY} ${FDVR_GLES_LIBRARY}")
+endif()
 
 # Connector/mode and backend selection are plain C++: their own library so tests need no DRM or EGL.
 add_library(focusdvr_kms_select STATIC kms_select.cpp display_kind.cpp)

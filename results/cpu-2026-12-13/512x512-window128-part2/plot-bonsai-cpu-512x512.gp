@@ -1,0 +1,16 @@
+set terminal pngcairo size 900,600 noenhanced
+set output 'plot-bonsai-cpu-512x512.png'
+set title 'error against time: bonsai-cpu-512x512 (128x128 rays)'
+set logscale xy
+set xlabel 'time per image (ms)'
+set ylabel 'RMSE against full kernel'
+set grid
+set key outside right
+set xrange [162.31:16333.4]
+set arrow from 8586.15, graph 0 to 8586.15, graph 1 nohead dashtype 2
+set label 'full kernel (reference)' at 8586.15, graph 0.95 right offset -0.5,0
+plot 'plot-bonsai-cpu-512x512.dat' index 0 using 1:2 with linespoints pt 4 title 'full-focus', \
+     'plot-bonsai-cpu-512x512.dat' index 1 using 1:2 with linespoints pt 5 title 'progressive-stochastic', \
+     'plot-bonsai-cpu-512x512.dat' index 2 using 1:2 with linespoints pt 6 title 'random', \
+     'plot-bonsai-cpu-512x512.dat' index 3 using 1:2 with linespoints pt 7 title 'stochastic', \
+     'plot-bonsai-cpu-512x512.dat' index 4 using 1:2 with linespoints pt 8 title 'stochastic-no-reflection'
