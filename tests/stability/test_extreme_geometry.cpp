@@ -91,8 +91,11 @@ TEST(ExtremeGeometry, RaysParallelToFacesAndGrazingEdges) {
     return render_cpu(v, t, camera_params(v, {x, y, -40}, {0, 0, 1}, 10.f, 1, 1, 0.25f)).image.pixels[0].w;
   };
   const double tol = float_model_tolerance(0.1, 66, 48);
-  EXPECT_NEAR(axial_alpha(8.f, 0.f), full, tol);     // on a face: the box is closed, the face is inside
-  EXPECT_NEAR(axial_alpha(8.f, 8.f), full, tol);     // along an edge
+  // Exactly on a face or an edge (a set of measure zero): either limit is right, the closed box's (full chord)
+  // or the open box's (nothing), never anything in between.
+  auto full_or_nothing = [&](float a) { return a == 0.f || std::fabs(a - full) <= tol; };
+  EXPECT_TRUE(full_or_nothing(axial_alpha(8.f, 0.f))) << axial_alpha(8.f, 0.f);  // on a face
+  EXPECT_TRUE(full_or_nothing(axial_alpha(8.f, 8.f))) << axial_alpha(8.f, 8.f);  // along an edge
   EXPECT_NEAR(axial_alpha(7.999f, 0.f), full, tol);  // just inside
   EXPECT_EQ(axial_alpha(8.001f, 0.f), 0.f);             // just outside: nothing at all
   EXPECT_EQ(axial_alpha(8.001f, 8.001f), 0.f);

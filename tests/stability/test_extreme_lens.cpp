@@ -63,6 +63,52 @@ TEST(ExtremeLens, ZeroApertureIsExactlyFullFocus) {
   EXPECT_EQ(dof_blur_level(lens, 1e-30f), 1);
 }
 
+TEST(ExtremeLens, InFocusBandCoveringTheVolumeIsFullFocus) {
+  // An in-focus band wider than the volume (every sample n = 1): the DoF variant runs but blurs nothing.
+  // Expected: the full-focus image (to float rounding), on the sphere and on a volume with empty space and
+  // structure touching its faces.
+  for (int size : {16, 48}) {
+    Scene off = sphere_scene({"volume.phantom_size=" + std::to_string(size)});
+    Scene band = sphere_scene({"volume.phantom_size=" + std::to_string(size), "effects.dof=\"stochastic\"",
+                               "lens.aperture_mm=40", "lens.half_range_mm=1e7"});
+    Image a = render_scene(off), b = render_scene(band);
+    ASSERT_EQ(a.pixels.size(), b.pixels.size());
+    double max_diff = 0.0;
+    for (size_t i = 0; i < a.pixels.size(); ++i)
+      max_diff = std::max({max_diff, double(std::fabs(a.pixels[i].x - b.pixels[i].x)),
+                           double(std::fabs(a.pixels[i].w - b.pixels[i].w))});
+    EXPECT_LT(max_diff, 1e-5) << "phantom size " << size;
+  }
+}
+
+// DoF rays march through the blur margin outside the volume (design section 4). A sample in focus (n = 1) must
+// still count only the part of its segment inside the volume. Expected: every in-focus DoF ray of a homogeneous
+// box composites to 1 - exp(-sigma * chord), exactly like the full-focus ray.
+// KNOWN DEFECT (renderer, kernels/raycast.h), disabled until fixed: DoF rays clip their segments to the ray's
+// interval widened by blur_margin_index, not to the volume, so the segment that straddles a face is sampled at
+// its unclipped midpoint with the full step length (or not at all when that midpoint falls outside): up to one
+// step of extra or missing opacity at each face. Here alpha differs from full focus by up to 0.27 (sigma * step
+// = 0.35). The bench's variant overhead shows the same on real scans (max diff 0.018 on bonsai, 0.002 on
+// engine with every sample in focus). Run with --gtest_also_run_disabled_tests.
+TEST(ExtremeLens, DISABLED_InFocusDofRaysClipTheirSegmentsAtTheVolumeFaces) {
+  Volume v = box_volume({16, 16, 16}, {1, 1, 1});
+  TransferTable t = constant_sigma_table(0.5);
+  RenderParams p = camera_params(v, {3, 2, -40}, {-3, -2, 40}, 30.f, 24, 24, 0.7f);
+  p.dof = true;
+  p.sampling = KernelSampling::Stochastic;
+  p.lens.aperture_mm = 40.f;
+  p.lens.focus_mm = 40.f;
+  p.lens.half_range_mm = 1e7f;  // every sample in focus
+  p.blur_margin_index = 3.f;    // as for a scene whose blur reaches 3 voxels elsewhere
+  Rendered sharp = render_cpu(v, t, camera_params(v, {3, 2, -40}, {-3, -2, 40}, 30.f, 24, 24, 0.7f));
+  Rendered dof = render_cpu(v, t, p);
+  ASSERT_EQ(count_bad_pixels(dof.image), 0u);
+  double max_diff = 0.0;
+  for (size_t i = 0; i < dof.image.pixels.size(); ++i)
+    max_diff = std::max(max_diff, double(std::fabs(dof.image.pixels[i].w - sharp.image.pixels[i].w)));
+  EXPECT_LT(max_diff, 1e-5);
+}
+
 TEST(ExtremeLens, SampleAtOrBehindTheLensIsMaximallyBlurred) {
   // Expected: L' <= 0 gives an infinite circle of confusion and so n = n_max, never NaN.
   LensParams lens;
