@@ -96,7 +96,10 @@ std::vector<ControlEvent> ScriptPlayer::poll(std::int64_t now_ns, bool converged
       break;
     }
     ControlEvent e = l.event;
-    e.time_ns = now_ns;
+    // Stamped when the line was due, as a knob stamps its event when turned: a line that falls due while a
+    // frame is being rendered waits for the next poll, and that wait is part of its control-to-present latency.
+    // (A "converged" line is due now: its shift makes the two equal.)
+    e.time_ns = start_ns_ + shift_ns_ + l.time_ms * 1000000;
     out.push_back(std::move(e));
     ++next_;
   }

@@ -56,7 +56,9 @@ TEST(ScriptPlayer, PlaysOnTimeAndWaitsForConvergence) {
   EXPECT_EQ(p.poll(t0, false).size(), 1u);
   EXPECT_TRUE(p.poll(t0 + 99 * ms, false).empty());
   EXPECT_EQ(p.ns_until_next(t0 + 99 * ms), 1 * ms);
-  EXPECT_EQ(p.poll(t0 + 100 * ms, false).size(), 1u);
+  auto late = p.poll(t0 + 130 * ms, false);  // polled 30 ms late (a frame was being rendered)
+  ASSERT_EQ(late.size(), 1u);
+  EXPECT_EQ(late[0].time_ns, t0 + 100 * ms) << "stamped when due, so the wait counts as latency";
   EXPECT_TRUE(p.poll(t0 + 5000 * ms, false).empty());  // not converged: waits however long it takes
   auto e = p.poll(t0 + 6000 * ms, true);
   ASSERT_EQ(e.size(), 1u);
