@@ -35,6 +35,9 @@
 #if FOCUSDVR_HAVE_INPUT
 #include "input/hub/input_hub.h"
 #endif
+#if FOCUSDVR_HAVE_STUDY
+#include "study_mode.h"
+#endif
 #if FOCUSDVR_HAVE_SYSTEMD
 #include <systemd/sd-daemon.h>
 #endif
@@ -128,6 +131,9 @@ class Kiosk {
 #if FOCUSDVR_HAVE_INPUT
   std::unique_ptr<InputHub> hub_;
 #endif
+#if FOCUSDVR_HAVE_STUDY
+  std::unique_ptr<StudyMode> study_;  // --study: the case scenes, locked controls, the study screens
+#endif
 
   // Per-frame state.
   RenderParams params_;
@@ -153,6 +159,16 @@ class Kiosk {
 
 void Kiosk::load_scene() {
   Scene scene = load_kiosk_scene(cfg_.scene_path, opt_.scene_overrides);
+#if FOCUSDVR_HAVE_STUDY
+  if (study_) {  // the case's scene; its volume is kept when the next case uses the same one
+    const VolumeSpec old = view_ ? view_->base().volume : VolumeSpec{};
+    scene = study_->scene();
+    const VolumeSpec& v = scene.volume;
+    if (!(view_ && old.source == v.source && old.phantom_size == v.phantom_size && old.series_uid == v.series_uid &&
+          old.mapping == v.mapping && old.slope == v.slope && old.intercept == v.intercept))
+      volume_ = load_scene_volume(scene);
+  } else
+#endif
   volume_ = load_scene_volume(scene);
   build_render_params(scene, volume_);  // validates the lens against the volume now, not mid-loop
   view_ = std::make_unique<KioskView>(scene, volume_, display_->width(), display_->height());
@@ -223,6 +239,9 @@ void Kiosk::handle(const ControlEvent& e, bool from_user) {
       spdlog::info("demo mode ended by {}", e.source);
     }
   }
+#if FOCUSDVR_HAVE_STUDY
+  if (study_ && study_->intercept(e)) return;  // study controls, or a control locked in this trial
+#endif
   const bool was_sweeping = controls_.value("focus.sweep") != 0;
   ControlOutcome out = controls_.apply(e);
   if (!out.known) {
@@ -251,6 +270,9 @@ void Kiosk::handle(const ControlEvent& e, bool from_user) {
     converged_ = false;
     if (saver_) saver_->changed(e.time_ns);
   }
+#if FOCUSDVR_HAVE_STUDY
+  if (study_) study_->observe(controls_, e.time_ns);  // logs an interactive trial's control changes
+#endif
 }
 
 void Kiosk::reload_config() {
@@ -319,6 +341,9 @@ void Kiosk::render_frame(std::int64_t now) {
     m.refine_frames = refine;
     hud_->draw(m, dw, dh, last_frame_ns_ ? double(now - last_frame_ns_) * 1e-9 : 1.0 / 60);
   }
+#if FOCUSDVR_HAVE_STUDY
+  if (study_) study_->draw(dw, dh, now);
+#endif
   // A screenshot is the framebuffer before the swap (afterwards its contents are undefined).
   if (!opt_.screenshot_path.empty()) screenshot_ = read_framebuffer_rgba(dw, dh), shot_w_ = dw, shot_h_ = dh;
 }
@@ -405,6 +430,23 @@ int Kiosk::run() {
 
   backend_ = resolve_backend(cfg_.backend);
   renderer_ = make_renderer(backend_ == "cuda" ? Backend::Cuda : Backend::Cpu);
+#if FOCUSDVR_HAVE_STUDY
+  if (!opt_.study_path.empty()) {
+    StudyModeOptions so;
+    so.study_path = opt_.study_path;
+    so.reader_id = opt_.study_reader;
+    so.author = opt_.study_author;
+    so.keyboard = parse_display_kind(cfg_.display) != DisplayKind::Headless;
+    so.scene_overrides = opt_.scene_overrides;
+    if (!cfg_.scene_path.empty()) so.fallback_scene_text = read_text(cfg_.scene_path), so.fallback_scene_origin = cfg_.scene_path;
+    study_ = std::make_unique<StudyMode>(so);
+    study_->scene();       // a bad case scene is an error now, before the display opens
+    cfg_.state_file.clear();   // every case starts from its own view
+    cfg_.demo_after_min = 0;
+  }
+#else
+  if (!opt_.study_path.empty()) throw InputError("--study needs the study library (this build has FOCUSDVR_STUDY off)");
+#endif
   // Validate the scene before touching the display (a bad file must not blank the screen), then load it for
   // the display's aspect.
   load_kiosk_scene(cfg_.scene_path, opt_.scene_overrides);
@@ -413,8 +455,13 @@ int Kiosk::run() {
   display_ = open_display(kind, cfg_.display_options, &why);
   load_scene();
   const Scene& base = view_->base();
-  if (!opt_.script_path.empty())
-    script_ = ScriptPlayer(load_script(opt_.script_path, [&](const std::string& n) { return controls_.has(n); }), now_ns());
+  auto known_control = [&](const std::string& n) {
+#if FOCUSDVR_HAVE_STUDY
+    if (study_ && study_->is_study_control(n)) return true;
+#endif
+    return controls_.has(n);
+  };
+  if (!opt_.script_path.empty()) script_ = ScriptPlayer(load_script(opt_.script_path, known_control), now_ns());
   Script demo_script;
   if (cfg_.demo_after_min > 0)
     demo_script = load_script(cfg_.demo_script, [&](const std::string& n) { return controls_.has(n); });
@@ -429,6 +476,18 @@ int Kiosk::run() {
   transfer_ = std::make_unique<FrameTransfer>(parse_present_mode(opt_.present), *renderer_);
   hud_ = std::make_unique<Hud>(cfg_.hud_font_px, cfg_.hud_font);
   hud_visible_ = cfg_.hud_visible;
+#if FOCUSDVR_HAVE_STUDY
+  if (study_) {
+    if (!study_->hud_allowed()) hud_visible_ = false;  // readers see only the case
+    study_->set_host({[this](double u, double v) {
+                        const int w = display_->width(), h = display_->height();
+                        Scene s = view_->scene_for(controls_, w, h);
+                        return pick_patient_point(build_render_params(s, volume_), volume_, build_transfer_table(s, volume_),
+                                                  u, v, float(cfg_.pick_threshold));
+                      },
+                      [this] { return view_->scene_for(controls_, display_->width(), display_->height()); }});
+  }
+#endif
   quality_ = std::make_unique<AdaptiveQuality>(cfg_.target_frame_ms, float(cfg_.min_scale), float(cfg_.max_step_factor));
   saver_ = std::make_unique<StateSaver>(cfg_.state_file, std::int64_t(cfg_.state_debounce_ms * 1e6));
   keyboard_.set_pan_scale(2.0 * view_->radius_mm() / std::max(1, display_->height()));
@@ -473,8 +532,15 @@ int Kiosk::run() {
     std::int64_t now = now_ns();
     if (g_reload.exchange(false)) reload_config();
     // 1. Controls from every source, in one stream.
-    for (const UiEvent& u : display_->poll_events())
+    for (const UiEvent& u : display_->poll_events()) {
+#if FOCUSDVR_HAVE_STUDY
+      if (study_ && study_->on_ui_event(u, display_->width(), display_->height())) {
+        last_user_ns_ = u.time_ns;
+        continue;
+      }
+#endif
       for (const ControlEvent& e : keyboard_.translate(u)) handle(e, true);
+    }
     if (keyboard_.quit_requested()) break;
 #if FOCUSDVR_HAVE_INPUT
     if (hub_)
@@ -518,13 +584,35 @@ int Kiosk::run() {
       message_ = d > 0 ? "focus picked at " + std::to_string(int(std::lround(d))) + " mm" : "pick: nothing opaque there";
       message_until_ns_ = now + 2000000000LL;
     }
+#if FOCUSDVR_HAVE_STUDY
+    if (study_) {  // the case clock; the next case's scene (its clock waits until that image has converged)
+      study_->tick(now, converged_);
+      study_->observe(controls_, now);
+      if (study_->take_scene_change()) {
+        load_scene();
+        accumulated_ = 0;
+        converged_ = false;
+        last_change_ns_ = now - std::int64_t(cfg_.settle_ms * 1e6) - 1;  // a still view: full resolution
+      }
+    }
+#endif
     // A snapshot of a converged view is the image already rendered: no extra frame (which would add a sample).
     if (converged_) write_pending_snapshots();
     // 3. Render and present, or idle.
     const bool idle = converged_ && snapshots_pending_ == 0 && !sweep_.running();
+#if FOCUSDVR_HAVE_STUDY
+    if (idle && study_ && study_->needs_redraw(now)) {  // the study screen changed over a frozen image
+      presenter_->draw(display_->framebuffer(), display_->width(), display_->height());
+      study_->draw(display_->width(), display_->height(), now);
+      display_->present();
+    }
+#endif
     if (idle) {
       if (auto_exit && script_.finished()) break;
       double timeout = cfg_.wait_timeout_ms * 1e-3;
+#if FOCUSDVR_HAVE_STUDY
+      if (study_) timeout = std::min(timeout, study_->seconds_until_due(now));
+#endif
       if (std::int64_t n = script_.ns_until_next(now); n >= 0) timeout = std::min(timeout, double(n) * 1e-9);
       if (watchdog_usec) timeout = std::min(timeout, double(watchdog_usec) * 0.5e-6);
       if (saver_ && saver_->enabled()) timeout = std::min(timeout, cfg_.state_debounce_ms * 1e-3);

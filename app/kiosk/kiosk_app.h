@@ -27,6 +27,8 @@ struct KioskOptions {
   long max_frames = 0;                 // 0: no limit
   bool keep_running = false;           // headless: do not exit after converging
   bool display_given = false;          // --display was on the command line
+  std::string study_reader;            // --reader: pseudonymous reader ID (empty: asked on screen)
+  bool study_author = false;           // --author: study author mode (app/kiosk/study_mode.h)
 };
 
 // Returns the process exit code.

@@ -36,6 +36,8 @@ int run(int argc, char** argv) {
   app.add_flag("--no-hud", no_hud, "start with the HUD hidden");
   app.add_flag("--keep-running", o.keep_running, "headless: keep running after the view has converged");
   app.add_option("--study", o.study_path, "reader study file (study mode)");
+  app.add_option("--reader", o.study_reader, "study mode: pseudonymous reader ID (default: asked on screen)");
+  app.add_flag("--author", o.study_author, "study mode: author cases (save the view, mark, edit, delete)");
   CLI11_PARSE(app, argc, argv);
 
   if (!config.empty()) o.config = fdvr::load_kiosk_config(config);

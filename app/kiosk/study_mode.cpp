@@ -1,0 +1,601 @@
+#include "study_mode.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "app/study/authoring.h"
+#include "platform/error.h"
+#include "study_scene_toml.h"
+
+namespace fdvr {
+
+namespace {
+
+using study::Phase;
+
+// The controls a reader may move in an interactive trial (thesis question: does interactive focus remove
+// the DoF-border false positives of still images?). The camera stays: the expert's mark is of this view.
+bool interactive_control(const std::string& name) {
+  return name == "focus_distance" || name == "aperture" || name == "focus_half_range" || name == "focus.pick" ||
+         name == "focus.lock" || name.rfind("material.", 0) == 0;
+}
+
+bool pressed(const ControlEvent& e) {
+  return e.change == ControlChange::Trigger || e.value > 0.5;  // hold/absolute: the press, not the release
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path + ": cannot open the scene file");
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::string case_scene_text(const study::Case& c, const std::string& study_path, std::string* origin) {
+  if (!c.scene_file.empty()) {
+    const std::string p = (std::filesystem::path(study_path).parent_path() / c.scene_file).lexically_normal().string();
+    *origin = p;
+    return read_text(p);
+  }
+  *origin = study_path + " case '" + c.id + "'";
+  return c.scene_toml;
+}
+
+constexpr const char* kOwnControls[] = {"study.show", "study.pointer_u", "study.pointer_v", "study.click",
+                                        "study.author.select", "study.author.mark", "study.author.clear",
+                                        "study.author.circle", "study.author.trial", "study.author.new",
+                                        "study.author.update", "study.author.delete"};
+
+}  // namespace
+
+StudyMode::StudyMode(StudyModeOptions o) : opt_(std::move(o)) {
+  if (opt_.author && !std::filesystem::exists(opt_.study_path)) {
+    // Author mode may start a study from nothing.
+    study_.name = std::filesystem::path(opt_.study_path).stem().string();
+    spdlog::info("study {}: new study file", opt_.study_path);
+  } else {
+    study_ = study::load_study(opt_.study_path);
+  }
+  if (opt_.author) {
+    stage_ = Stage::Author;
+    author_scene_text_ = opt_.fallback_scene_text;
+    if (!study_.cases.empty()) author_select(0);
+  } else {
+    if (study_.cases.empty()) throw InputError(opt_.study_path + ": the study has no cases");
+    db_ = std::make_unique<study::StudyDb>(study::default_database_path(opt_.study_path));
+    if (!opt_.reader_id.empty()) open_session(0);
+    else if (!opt_.keyboard) throw InputError("--study without a keyboard (headless) needs --reader ID");
+    else stage_ = Stage::ReaderId;
+  }
+  // The kiosk's first load_scene() shows this case: later changes of the case on screen are reloads.
+  loaded_case_ = shown_case() ? shown_case()->id : "";
+  scene_change_ = false;
+}
+
+StudyMode::~StudyMode() = default;
+
+void StudyMode::open_session(std::int64_t now_ns) {
+  opened_ = db_->open_session(study_, opt_.reader_id);
+  sink_ = db_->recorder(opened_);
+  session_ = std::make_unique<study::Session>(study_, opened_.plan, sink_.get());
+  stage_ = Stage::Session;
+  spdlog::info("study {}: reader {} ({}), {} session, {} of {} cases done, database {}", study_.name, opt_.reader_id,
+               opened_.pseudonym, opened_.resumed ? "resumed" : "new", session_->cases_done(), session_->cases_total(),
+               db_->path());
+  if (opened_.resumed)
+    note("Welcome back: " + std::to_string(session_->cases_done()) + " of " + std::to_string(session_->cases_total()) +
+             " cases were already done.", now_ns);
+  dirty_ = true;
+}
+
+double StudyMode::clock(std::int64_t ns) {
+  // Inputs reach the loop in order but may carry a time stamp from before the last tick: the session only
+  // takes times that do not go back, so clamp (the error is at most one loop iteration).
+  last_t_ = std::max(last_t_, double(ns) * 1e-9);
+  return last_t_;
+}
+
+void StudyMode::note(const std::string& m, std::int64_t ns) {
+  if (ns == 0) ns = std::int64_t(last_t_ * 1e9);
+  message_ = m;
+  message_until_ns_ = ns + 4000000000LL;
+  dirty_ = true;
+  spdlog::info("study: {}", m);
+}
+
+const study::Case* StudyMode::shown_case() const {
+  if (stage_ == Stage::Author)
+    return selected_ >= 0 && selected_ < int(study_.cases.size()) ? &study_.cases[size_t(selected_)] : nullptr;
+  if (session_) {
+    if (const study::Case* c = session_->current_case()) return c;
+    if (!loaded_case_.empty()) return study_.find(loaded_case_);  // rest / end: keep what is loaded
+  }
+  return study_.cases.empty() ? nullptr : &study_.cases.front();
+}
+
+Scene StudyMode::scene() const {
+  const study::Case* c = shown_case();
+  std::string origin, text;
+  if (c) {
+    text = case_scene_text(*c, opt_.study_path, &origin);
+  } else {
+    text = author_scene_text_;
+    origin = opt_.fallback_scene_origin.empty() ? "<built-in>" : opt_.fallback_scene_origin;
+  }
+  // Case scenes resolve relative volume paths against the study file.
+  if (c && c->scene_file.empty()) origin = opt_.study_path;
+  Scene s = parse_scene_text(apply_overrides(text, opt_.scene_overrides), origin);
+  // Without TFBB the materials' blur levels mean nothing, but the kiosk turns TFBB on for any level above 1
+  // (the angiography preset ships 1/5/9): a full-focus case must stay full focus.
+  if (!s.effects.tfbb)
+    for (Material& m : s.tf.materials) m.blur = 1;
+  return s;
+}
+
+bool StudyMode::take_scene_change() {
+  const study::Case* c = shown_case();
+  const std::string id = c ? c->id : "";
+  if (id != loaded_case_) scene_change_ = true;
+  if (!scene_change_) return false;
+  scene_change_ = false;
+  loaded_case_ = id;
+  view_ready_ = false;
+  baseline_valid_ = false;
+  dirty_ = true;
+  return true;
+}
+
+bool StudyMode::is_study_control(const std::string& name) const {
+  for (const char* n : kOwnControls)
+    if (name == n) return true;
+  return false;
+}
+
+bool StudyMode::session_finished() const { return session_ && session_->phase() == Phase::Finished; }
+
+bool StudyMode::intercept(const ControlEvent& e) {
+  const std::string& n = e.control;
+  if (n == "study.pointer_u" || n == "study.pointer_v") {
+    double& p = n == "study.pointer_u" ? pointer_u_ : pointer_v_;
+    p = std::clamp(e.change == ControlChange::Relative ? p + e.value : e.value, 0.0, 1.0);
+    dirty_ = true;
+    return true;
+  }
+  if (stage_ == Stage::Author) {
+    if (n.rfind("study.", 0) == 0) {
+      author_action(e);
+      return true;
+    }
+    return false;  // the author has the whole kiosk
+  }
+  if (n == "study.yes" || n == "study.no" || n == "study.next" || n == "study.show" || n == "study.click") {
+    if (pressed(e)) press(n.substr(6), e.time_ns);
+    return true;
+  }
+  if (n.rfind("study.", 0) == 0) return true;  // author controls outside author mode: nothing to do
+  if (n == "snapshot") return false;           // saves the rendered image only: harmless, useful for checks
+  if (stage_ != Stage::Session || !session_) return true;
+  const Phase ph = session_->phase();
+  const study::Case* c = session_->current_case();
+  const bool live = (ph == Phase::Viewing || ph == Phase::Marking) && c && c->trial == study::TrialType::Interactive;
+  return !(live && interactive_control(n));
+}
+
+void StudyMode::observe(const ControlRegistry& controls, std::int64_t now_ns) {
+  if (!session_ || stage_ != Stage::Session) return;
+  const Phase ph = session_->phase();
+  const study::Case* c = session_->current_case();
+  if (!c || c->trial != study::TrialType::Interactive || (ph != Phase::Viewing && ph != Phase::Marking)) return;
+  std::vector<std::string> names = {"focus_distance", "aperture", "focus_half_range"};
+  for (size_t i = 0; i < controls.material_names().size(); ++i) names.push_back("material." + std::to_string(i) + ".blur");
+  if (!baseline_valid_) {
+    baseline_.clear();
+    for (const std::string& n : names)
+      if (controls.has(n)) baseline_[n] = controls.value(n);
+    baseline_valid_ = true;
+    return;
+  }
+  for (const std::string& n : names) {
+    if (!controls.has(n)) continue;
+    const double v = controls.value(n);
+    auto it = baseline_.find(n);
+    if (it != baseline_.end() && it->second == v) continue;
+    baseline_[n] = v;
+    // Material controls are logged by material name, which survives a preset's reordering.
+    std::string logged = n;
+    if (n.rfind("material.", 0) == 0) {
+      const size_t i = size_t(std::stoul(n.substr(9)));
+      logged = "material." + controls.material_names()[i] + ".blur";
+    }
+    session_->control_event(logged, v, clock(now_ns));
+  }
+}
+
+void StudyMode::press(const std::string& what, std::int64_t ns) {
+  dirty_ = true;
+  if (stage_ == Stage::ReaderId) {
+    if (what == "next" || what == "show") open_session(ns);
+    return;
+  }
+  if (!session_) return;
+  const double t = clock(ns);
+  switch (session_->phase()) {
+    case Phase::Question:
+      if (what == "show" || what == "next") show_pending_ = true;  // shown once the image has converged
+      break;
+    case Phase::Viewing:
+      if (what == "yes" || what == "no") {
+        if (session_->answer(what == "yes", t) && what == "yes" && !pointer_seen_) pointer_u_ = pointer_v_ = 0.5;
+      }
+      break;
+    case Phase::Marking:
+      if (what == "no") session_->answer(false, t);
+      else if (what == "click" || what == "next") click_at(pointer_u_, pointer_v_, ns);
+      break;
+    case Phase::Rest:
+      if (what == "next" || what == "show") session_->end_rest(t);
+      break;
+    case Phase::Finished: break;
+  }
+}
+
+void StudyMode::click_at(double u, double v, std::int64_t ns) {
+  StudyPick p = host_.pick ? host_.pick(u, v) : StudyPick{};
+  std::optional<study::PatientPoint> patient;
+  if (p.patient_mm) patient = *p.patient_mm;
+  session_->click({u, v}, patient, clock(ns));
+  dirty_ = true;
+}
+
+void StudyMode::tick(std::int64_t now_ns, bool view_converged) {
+  const double t = clock(now_ns);
+  if (scene_change_) return;  // the kiosk has not loaded the new scene yet
+  if (!view_ready_ && view_converged) dirty_ = true;
+  view_ready_ = view_converged;
+  if (!session_) return;
+  if (session_->tick(t)) dirty_ = true;
+  if (show_pending_ && session_->phase() == Phase::Question && view_ready_ && !scene_change_) {
+    const study::Case* c = session_->current_case();
+    if (c && c->id == loaded_case_) {
+      show_pending_ = false;
+      if (session_->show_image(t)) {
+        baseline_valid_ = false;
+        dirty_ = true;
+      }
+    }
+  }
+  if (session_->phase() != Phase::Question) show_pending_ = false;
+}
+
+double StudyMode::seconds_until_due(std::int64_t now_ns) const {
+  if (!session_) return 1.0;
+  const Phase ph = session_->phase();
+  if (ph != Phase::Viewing && ph != Phase::Marking) return show_pending_ ? 0.05 : 1.0;
+  const double t = std::max(last_t_, double(now_ns) * 1e-9);
+  return std::clamp(std::min(session_->time_left(t), 0.25), 0.0, 0.25);
+}
+
+bool StudyMode::needs_redraw(std::int64_t now_ns) const {
+  if (dirty_) return true;
+  if (now_ns < message_until_ns_ + 100000000LL && now_ns - last_draw_ns_ > 500000000LL) return true;
+  if (session_ && (session_->phase() == Phase::Viewing || session_->phase() == Phase::Marking))
+    return now_ns - last_draw_ns_ >= 250000000LL;  // the countdown bar
+  return false;
+}
+
+void StudyMode::draw(int w, int h, std::int64_t now_ns) {
+  draw_study_screen(screen(w, h, now_ns), w, h);
+  dirty_ = false;
+  last_draw_ns_ = now_ns;
+}
+
+StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
+  StudyScreen s;
+  const float W = float(w), H = float(h);
+  auto px = [&](const study::ScreenPoint& p) { return std::array<float, 2>{float(p.u) * W, float(p.v) * H}; };
+  if (now_ns < message_until_ns_) s.footer = message_;
+
+  if (stage_ == Stage::Author) {
+    s.hide_image = false;
+    const study::Case* c = shown_case();
+    char line[256];
+    std::snprintf(line, sizeof line, "AUTHOR %s  |  %s  |  circle %.0f mm  |  %s%s", study_.name.c_str(),
+                  c ? ("case " + std::to_string(selected_ + 1) + "/" + std::to_string(study_.cases.size()) + ": " + c->id).c_str()
+                    : "new view",
+                  circle_mm_, study::to_string(trial_), marking_ ? "  |  MARK MODE" : "");
+    s.banner = line;
+    if (s.footer.empty())
+      s.footer = "M mark mode (click: mark, wheel/+-: circle)  Ctrl+N new case  Ctrl+U update  Ctrl+D delete  "
+                 "Tab next case  Ctrl+I still/interactive  Ctrl+K clear mark";
+    if (mark_) {
+      auto p = px(mark_->screen);
+      s.crosshair = p;
+      if (mark_mm_per_px_ > 0) s.circle = std::array<float, 3>{p[0], p[1], float(0.5 * circle_mm_ / mark_mm_per_px_)};
+    } else if (marking_) {
+      s.crosshair = std::array<float, 2>{float(pointer_u_) * W, float(pointer_v_) * H};
+    }
+    if (c && c->arrow) s.arrow = std::array<float, 4>{px(c->arrow->from)[0], px(c->arrow->from)[1], px(c->arrow->to)[0], px(c->arrow->to)[1]};
+    return s;
+  }
+  if (stage_ == Stage::ReaderId) {
+    s.title = "Reader study: " + study_.name;
+    s.body = "Please type your reader ID (a pseudonym, not your name) and press Enter.\n\n" + reader_typed_ + "_";
+    s.buttons = bottom_buttons({{"next", "Start"}}, w, h);
+    return s;
+  }
+  if (!session_) return s;
+  const double t = std::max(last_t_, double(now_ns) * 1e-9);
+  const study::Case* c = session_->current_case();
+  const std::string progress = "Case " + std::to_string(std::min(session_->cases_done() + 1, session_->cases_total())) +
+                               " of " + std::to_string(session_->cases_total());
+  switch (session_->phase()) {
+    case Phase::Question:
+      s.title = progress;
+      s.body = c ? c->primary_question : "";
+      if (show_pending_ || !view_ready_) s.body += "\n\n(preparing the image...)";
+      s.buttons = bottom_buttons({{"show", "Show image"}}, w, h);
+      s.footer = s.footer.empty() ? "Space / Enter / Next: show the image. The clock starts then." : s.footer;
+      break;
+    case Phase::Viewing:
+    case Phase::Marking: {
+      s.hide_image = false;
+      const bool marking = session_->phase() == Phase::Marking;
+      s.banner = marking ? c->secondary_question : c->primary_question;
+      if (marking) {
+        s.buttons = bottom_buttons({{"no", "No (N)"}}, w, h);
+        s.crosshair = std::array<float, 2>{float(pointer_u_) * W, float(pointer_v_) * H};
+        if (s.footer.empty()) s.footer = "Click or tap the point (arrows move the crosshair, Enter clicks). N: change to no.";
+      } else {
+        s.buttons = bottom_buttons({{"yes", "Yes (Y)"}, {"no", "No (N)"}}, w, h);
+        if (s.footer.empty() && c->trial == study::TrialType::Interactive)
+          s.footer = "Interactive: focus F/V or the knob, aperture A/Z, material [ ] and its blur B or the knobs";
+      }
+      if (c->arrow) s.arrow = std::array<float, 4>{px(c->arrow->from)[0], px(c->arrow->from)[1], px(c->arrow->to)[0], px(c->arrow->to)[1]};
+      s.time_left_fraction = c->time_limit_s > 0 ? session_->time_left(t) / c->time_limit_s : -1;
+      break;
+    }
+    case Phase::Rest:
+      s.title = progress;
+      s.body = "Rest. Continue when you are ready.";
+      s.buttons = bottom_buttons({{"next", "Continue"}}, w, h);
+      break;
+    case Phase::Finished:
+      s.body = "Thank you. All " + std::to_string(session_->cases_total()) + " cases are done.";
+      s.footer = "Esc closes the program.";
+      break;
+  }
+  return s;
+}
+
+bool StudyMode::on_ui_event(const UiEvent& u, int w, int h) {
+  const bool down = u.type == UiEvent::KeyDown, key = down || u.type == UiEvent::KeyRepeat;
+  const bool ctrl = u.mods & keys::ModControl, shift = u.mods & keys::ModShift;
+  if (u.type == UiEvent::PointerMove || u.type == UiEvent::ButtonDown) {
+    if (w > 0 && h > 0) {
+      pointer_u_ = std::clamp(u.x / w, 0.0, 1.0);
+      pointer_v_ = std::clamp(u.y / h, 0.0, 1.0);
+      pointer_seen_ = true;
+    }
+  }
+  if (stage_ == Stage::Author) {
+    if (u.type == UiEvent::PointerMove && marking_) dirty_ = true;
+    auto act = [&](const char* c, ControlChange ch = ControlChange::Trigger, double v = 0) {
+      author_action({c, ch, v, u.time_ns, "keyboard"});
+      return true;
+    };
+    if (down && ctrl) {
+      switch (u.key) {
+        case 'N': return act("study.author.new");
+        case 'U': return act("study.author.update");
+        case 'D': return act("study.author.delete");
+        case 'I': return act("study.author.trial", ControlChange::Absolute, trial_ == study::TrialType::Still ? 1 : 0);
+        case 'K': return act("study.author.clear");
+        default: break;
+      }
+    }
+    if (down && u.key == keys::Tab) return act("study.author.select", ControlChange::Relative, shift ? -1 : 1);
+    if (down && u.key == 'M' && !ctrl) {
+      marking_ = !marking_;
+      dirty_ = true;
+      return true;
+    }
+    if (marking_) {
+      if (down && u.key == keys::Escape) return marking_ = false, dirty_ = true, true;
+      if (u.type == UiEvent::ButtonDown && u.key == 0) return act("study.author.mark");
+      if (u.type == UiEvent::Scroll) return act("study.author.circle", ControlChange::Relative, u.y > 0 ? 1 : -1);
+      if (key && (u.key == keys::Equal || u.key == keys::KpAdd)) return act("study.author.circle", ControlChange::Relative, 1);
+      if (key && (u.key == keys::Minus || u.key == keys::KpSubtract)) return act("study.author.circle", ControlChange::Relative, -1);
+    }
+    return false;
+  }
+  if (stage_ == Stage::ReaderId) {
+    if (down && u.key == keys::Escape) return false;  // quit
+    if (down && u.key == keys::Enter && !reader_typed_.empty()) {
+      opt_.reader_id = reader_typed_;
+      try {
+        open_session(u.time_ns);
+      } catch (const InputError& e) {
+        note(e.what(), u.time_ns);
+        stage_ = Stage::ReaderId;
+      }
+    } else if (key && u.key == keys::Backspace && !reader_typed_.empty()) {
+      reader_typed_.pop_back();
+    } else if (down && reader_typed_.size() < 32 &&
+               ((u.key >= 'A' && u.key <= 'Z') || (u.key >= '0' && u.key <= '9') || u.key == keys::Minus)) {
+      reader_typed_ += char(u.key >= 'A' && u.key <= 'Z' && !shift ? std::tolower(u.key) : u.key);
+    } else if (u.type == UiEvent::ButtonDown && !reader_typed_.empty()) {
+      for (const StudyButton& b : screen(w, h, u.time_ns).buttons)
+        if (b.contains(u.x, u.y)) {
+          opt_.reader_id = reader_typed_;
+          try {
+            open_session(u.time_ns);
+          } catch (const InputError& e) {
+            note(e.what(), u.time_ns);
+            stage_ = Stage::ReaderId;
+          }
+        }
+    }
+    dirty_ = true;
+    return u.type != UiEvent::CloseRequest;
+  }
+  if (!session_) return false;
+  const Phase ph = session_->phase();
+  if (u.type == UiEvent::PointerMove) {
+    if (ph == Phase::Marking) dirty_ = true;
+    return ph != Phase::Viewing && ph != Phase::Marking;  // drags must not orbit a locked view
+  }
+  if (u.type == UiEvent::ButtonDown) {
+    if (u.key == 2) return false;  // middle click: pick-to-focus (interactive trials; refused otherwise)
+    for (const StudyButton& b : screen(w, h, u.time_ns).buttons)
+      if (b.contains(u.x, u.y)) return press(b.id, u.time_ns), true;
+    if (ph == Phase::Marking && u.key == 0) click_at(pointer_u_, pointer_v_, u.time_ns);
+    return true;
+  }
+  if (u.type == UiEvent::ButtonUp || u.type == UiEvent::Scroll) return true;
+  if (!key) return u.type == UiEvent::KeyUp;
+  if (u.key == keys::Escape) return false;  // the kiosk quits; the session resumes next time
+  if (down && u.key == 'Y') return press("yes", u.time_ns), true;
+  if (down && u.key == 'N') return press("no", u.time_ns), true;
+  if (down && (u.key == keys::Space || u.key == keys::Enter)) return press(ph == Phase::Marking ? "click" : "next", u.time_ns), true;
+  if (ph == Phase::Marking) {
+    const double step = shift ? 0.05 : 0.01;
+    switch (u.key) {
+      case keys::Left: pointer_u_ = std::max(0.0, pointer_u_ - step); break;
+      case keys::Right: pointer_u_ = std::min(1.0, pointer_u_ + step); break;
+      case keys::Up: pointer_v_ = std::max(0.0, pointer_v_ - step); break;
+      case keys::Down: pointer_v_ = std::min(1.0, pointer_v_ + step); break;
+      default: return true;
+    }
+    dirty_ = true;
+    return true;
+  }
+  // Interactive trials keep the kiosk's lens and blur keys (F/V, A/Z, [ ], B; N answers "no" here, so
+  // raising a material's blur is for the knobs), pick-to-focus (P, middle click); the registry filter above
+  // refuses everything else.
+  return false;
+}
+
+// ---- author mode ----------------------------------------------------------------------------------------
+
+void StudyMode::author_action(const ControlEvent& e) {
+  const std::string a = e.control.substr(std::string("study.").size());
+  dirty_ = true;
+  try {
+    if (a == "author.select") {
+      const int n = int(study_.cases.size());
+      if (n == 0) return note("the study has no cases yet", e.time_ns);
+      int i = e.change == ControlChange::Relative ? selected_ + int(std::lround(e.value)) : int(std::lround(e.value));
+      author_select(((i % n) + n) % n);
+    } else if (a == "author.mark" || a == "click") {
+      if (!pressed(e)) return;
+      author_mark(pointer_u_, pointer_v_);
+    } else if (a == "author.clear") {
+      mark_.reset();
+      note("mark cleared: the case will be a normal one", e.time_ns);
+    } else if (a == "author.circle") {
+      circle_mm_ = std::clamp(e.change == ControlChange::Relative ? circle_mm_ + e.value : e.value, 1.0, 200.0);
+    } else if (a == "author.trial") {
+      trial_ = e.value > 0.5 ? study::TrialType::Interactive : study::TrialType::Still;
+    } else if (a == "author.new" || a == "author.update") {
+      if (!pressed(e)) return;
+      author_store(a == "author.new");
+    } else if (a == "author.delete") {
+      if (!pressed(e)) return;
+      author_delete();
+    } else if (a == "yes" || a == "no" || a == "next" || a == "show") {
+      // no session in author mode
+    }
+  } catch (const InputError& err) {
+    note(std::string("not saved: ") + err.what(), e.time_ns);
+  }
+}
+
+void StudyMode::author_select(int index) {
+  selected_ = index;
+  const study::Case& c = study_.cases[size_t(index)];
+  mark_ = c.mark;
+  mark_mm_per_px_ = 0;
+  if (c.tolerance_unit == study::ToleranceUnit::Millimetres) circle_mm_ = c.tolerance_diameter;
+  trial_ = c.trial;
+  scene_change_ = true;  // the kiosk loads its scene; the mark's circle size comes with the next pick
+  note("case " + c.id + " (" + c.method_text + ")", 0);
+}
+
+void StudyMode::author_mark(double u, double v) {
+  StudyPick p = host_.pick ? host_.pick(u, v) : StudyPick{};
+  if (!p.patient_mm) return note("no surface under the mark: mark a visible structure", 0);
+  study::ExpertMark m;
+  m.screen = {u, v};
+  m.patient_mm = *p.patient_mm;
+  mark_ = m;
+  mark_mm_per_px_ = p.mm_per_pixel;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "mark at (%.3f, %.3f), patient (%.1f, %.1f, %.1f) mm", u, v, m.patient_mm[0], m.patient_mm[1],
+                m.patient_mm[2]);
+  note(buf, 0);
+}
+
+void StudyMode::author_store(bool as_new) {
+  if (!host_.current_scene) return;
+  if (!as_new && selected_ < 0) return note("no case selected to update (Ctrl+N saves a new one)", 0);
+  const Scene current = host_.current_scene();
+  study::CaseDraft d;
+  const study::Case* base = selected_ >= 0 ? &study_.cases[size_t(selected_)] : nullptr;
+  if (base) d = study::draft_of(*base);
+  if (as_new) {
+    d.id.clear();
+    d.arrow.reset();  // an arrow belongs to its case's view
+    d.time_limit_s.reset();
+  }
+  if (!base) {
+    d.primary_question = "Is there an abnormality?";
+    d.secondary_question = "Click on the centre of the abnormality.";
+  }
+  d.method = method_code_of(current);
+  d.scene_toml = scene_to_toml(current, std::filesystem::path(opt_.study_path).parent_path().string());
+  d.scene_file.clear();
+  d.abnormal = mark_.has_value();
+  d.mark = mark_;
+  d.tolerance_diameter = circle_mm_;
+  d.tolerance_unit = study::ToleranceUnit::Millimetres;
+  d.trial = trial_;
+  study::Study next = study_;
+  std::string id;
+  if (as_new) {
+    id = study::add_case(next, d);
+  } else {
+    id = d.id;
+    study::edit_case(next, d);
+  }
+  study::save_study_atomic(next, opt_.study_path);
+  study_ = std::move(next);
+  selected_ = int(std::find_if(study_.cases.begin(), study_.cases.end(), [&](const study::Case& c) { return c.id == id; }) -
+                  study_.cases.begin());
+  loaded_case_ = id;  // the view on screen is this case's scene already: no reload
+  note(std::string(as_new ? "saved new case " : "updated case ") + id + " (" + d.method + ") to " + opt_.study_path, 0);
+}
+
+void StudyMode::author_delete() {
+  if (selected_ < 0) return note("no case selected", 0);
+  study::Study next = study_;
+  const std::string id = study_.cases[size_t(selected_)].id;
+  study::remove_case(next, id);
+  study::save_study_atomic(next, opt_.study_path);
+  study_ = std::move(next);
+  note("deleted case " + id, 0);
+  if (study_.cases.empty()) {
+    selected_ = -1;
+    mark_.reset();
+  } else {
+    author_select(std::min(selected_, int(study_.cases.size()) - 1));
+  }
+}
+
+}  // namespace fdvr

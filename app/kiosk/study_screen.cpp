@@ -1,0 +1,117 @@
+#include "study_screen.h"
+
+#include <GLES3/gl3.h>
+#include <imgui.h>
+#include <backends/imgui_impl_opengl3.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace fdvr {
+
+float study_em(int w, int h) { return std::clamp(std::min(h / 16.f, w / 24.f), 12.f, 72.f); }
+
+std::vector<StudyButton> bottom_buttons(const std::vector<std::pair<std::string, std::string>>& items, int w, int h) {
+  std::vector<StudyButton> out;
+  if (items.empty()) return out;
+  const float em = study_em(w, h), gap = em * 0.6f, bh = em * 2.2f;
+  const float bw = std::min(em * 9.f, (float(w) - gap * float(items.size() + 1)) / float(items.size()));
+  const float total = bw * float(items.size()) + gap * float(items.size() - 1);
+  float x = 0.5f * (float(w) - total);
+  const float y1 = float(h) - em * 1.6f, y0 = y1 - bh;
+  for (const auto& [id, label] : items) {
+    out.push_back({id, label, x, y0, x + bw, y1});
+    x += bw + gap;
+  }
+  return out;
+}
+
+namespace {
+
+void centred_text(ImDrawList* dl, float size, float cx, float y, float wrap, ImU32 col, const std::string& s) {
+  ImFont* font = ImGui::GetFont();
+  // Wrapped lines are centred one by one (ImGui wraps but aligns left).
+  size_t start = 0;
+  while (start <= s.size()) {
+    size_t nl = s.find('\n', start);
+    std::string para = s.substr(start, nl == std::string::npos ? std::string::npos : nl - start);
+    const char* p = para.c_str();
+    const char* end = p + para.size();
+    if (p == end) y += size;
+    while (p < end) {
+      const char* brk = font->CalcWordWrapPositionA(size / font->FontSize, p, end, wrap);
+      if (brk == p) brk = p + 1;
+      ImVec2 sz = font->CalcTextSizeA(size, 1e9f, 0.f, p, brk);
+      dl->AddText(font, size, ImVec2(cx - 0.5f * sz.x, y), col, p, brk);
+      y += size * 1.15f;
+      p = brk;
+      while (p < end && *p == ' ') ++p;
+    }
+    if (nl == std::string::npos) break;
+    start = nl + 1;
+  }
+}
+
+}  // namespace
+
+void draw_study_screen(const StudyScreen& s, int w, int h) {
+  ImGuiIO& io = ImGui::GetIO();
+  io.DisplaySize = ImVec2(float(w), float(h));
+  io.DeltaTime = 1.f / 60.f;
+  io.FontGlobalScale = 1.f;
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui::NewFrame();
+  ImDrawList* dl = ImGui::GetForegroundDrawList();
+  const float em = study_em(w, h), W = float(w), H = float(h);
+  const ImU32 white = IM_COL32(245, 245, 245, 255), dim = IM_COL32(180, 180, 190, 255);
+
+  if (s.hide_image) dl->AddRectFilled(ImVec2(0, 0), ImVec2(W, H), IM_COL32(18, 20, 26, 255));
+  if (s.arrow) {
+    const auto& a = *s.arrow;
+    const ImVec2 from(a[0], a[1]), to(a[2], a[3]);
+    const float dx = to.x - from.x, dy = to.y - from.y, len = std::max(1.f, std::hypot(dx, dy));
+    const float ux = dx / len, uy = dy / len, head = em * 0.8f;
+    const ImU32 col = IM_COL32(255, 220, 40, 255);
+    dl->AddLine(from, ImVec2(to.x - ux * head * 0.8f, to.y - uy * head * 0.8f), col, em * 0.18f);
+    dl->AddTriangleFilled(to, ImVec2(to.x - ux * head - uy * head * 0.5f, to.y - uy * head + ux * head * 0.5f),
+                          ImVec2(to.x - ux * head + uy * head * 0.5f, to.y - uy * head - ux * head * 0.5f), col);
+  }
+  if (s.circle) {
+    const auto& c = *s.circle;
+    dl->AddCircle(ImVec2(c[0], c[1]), std::max(2.f, c[2]), IM_COL32(80, 230, 120, 255), 64, 2.f);
+  }
+  if (s.crosshair) {
+    const float x = (*s.crosshair)[0], y = (*s.crosshair)[1], r = em * 0.9f, gap = em * 0.2f;
+    for (int pass = 0; pass < 2; ++pass) {  // dark outline under a bright line: visible on any image
+      const ImU32 col = pass ? IM_COL32(60, 255, 255, 255) : IM_COL32(0, 0, 0, 200);
+      const float t = pass ? 2.f : 4.f;
+      dl->AddLine(ImVec2(x - r, y), ImVec2(x - gap, y), col, t);
+      dl->AddLine(ImVec2(x + gap, y), ImVec2(x + r, y), col, t);
+      dl->AddLine(ImVec2(x, y - r), ImVec2(x, y - gap), col, t);
+      dl->AddLine(ImVec2(x, y + gap), ImVec2(x, y + r), col, t);
+    }
+  }
+  if (!s.banner.empty()) {
+    dl->AddRectFilled(ImVec2(0, 0), ImVec2(W, em * 2.6f), IM_COL32(0, 0, 0, 170));
+    centred_text(dl, em * 0.9f, 0.5f * W, em * 0.3f, W - em, white, s.banner);
+  }
+  if (!s.title.empty()) centred_text(dl, em * 0.8f, 0.5f * W, s.banner.empty() ? em * 0.5f : em * 2.7f, W - em, dim, s.title);
+  if (!s.body.empty()) centred_text(dl, em, 0.5f * W, H * 0.28f, std::min(W - 2 * em, em * 28.f), white, s.body);
+  if (s.time_left_fraction >= 0) {
+    const float y = H - em * 0.9f, x0 = em, x1 = W - em;
+    dl->AddRectFilled(ImVec2(x0, y), ImVec2(x1, y + em * 0.3f), IM_COL32(60, 60, 60, 200));
+    dl->AddRectFilled(ImVec2(x0, y), ImVec2(x0 + float(std::clamp(s.time_left_fraction, 0.0, 1.0)) * (x1 - x0), y + em * 0.3f),
+                      IM_COL32(90, 160, 255, 230));
+  }
+  for (const StudyButton& b : s.buttons) {
+    dl->AddRectFilled(ImVec2(b.x0, b.y0), ImVec2(b.x1, b.y1), IM_COL32(40, 70, 120, 235), em * 0.3f);
+    dl->AddRect(ImVec2(b.x0, b.y0), ImVec2(b.x1, b.y1), IM_COL32(150, 190, 255, 255), em * 0.3f, 0, 2.f);
+    centred_text(dl, em, 0.5f * (b.x0 + b.x1), 0.5f * (b.y0 + b.y1) - 0.55f * em, b.x1 - b.x0, white, b.label);
+  }
+  if (!s.footer.empty()) centred_text(dl, em * 0.55f, 0.5f * W, H - em * 0.6f - em * 0.55f * 1.15f, W - em, dim, s.footer);
+  ImGui::Render();
+  glViewport(0, 0, w, h);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+}
+
+}  // namespace fdvr
