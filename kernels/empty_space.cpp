@@ -13,7 +13,6 @@ void EmptySpaceMap::build_minmax(const Volume& v) {
   const size_t n = size_t(bricks_.x) * size_t(bricks_.y) * size_t(bricks_.z);
   lo_.assign(n, 0.f);
   hi_.assign(n, 0.f);
-  dilation_ = -1.f;
 #pragma omp parallel for schedule(dynamic, 1)
   for (int bz = 0; bz < bricks_.z; ++bz)
     for (int by = 0; by < bricks_.y; ++by)
@@ -36,7 +35,7 @@ void EmptySpaceMap::build_minmax(const Volume& v) {
       }
 }
 
-double EmptySpaceMap::build_occupancy(const TransferTable& t, float dilate_voxels) {
+double EmptySpaceMap::build_occupancy(const TransferTable& t) {
   auto start = std::chrono::steady_clock::now();
   // prefix[i] = number of table entries 0..i-1 with non-zero extinction: "any visible entry in [a, b]" is O(1).
   const int size = int(t.rgb_sigma.size());
@@ -67,37 +66,41 @@ double EmptySpaceMap::build_occupancy(const TransferTable& t, float dilate_voxel
     visible_hi_ = {float((bmax.x + 1) * kBrickSize) - 0.5f, float((bmax.y + 1) * kBrickSize) - 0.5f,
                    float((bmax.z + 1) * kBrickSize) - 0.5f};
   }
-  dilation_ = dilate_voxels;
-  const int r = dilate_voxels > 0.f ? int(std::ceil(dilate_voxels / float(kBrickSize))) : 0;
-  if (r == 0) {
-    occupied_ = std::move(visible);
-  } else {
-    // Separable max filter over bricks (a box of +-r bricks): conservative for any kernel shape within reach.
-    occupied_ = visible;
-    std::vector<uint8_t> tmp(n);
-    auto idx = [&](int x, int y, int z) { return (size_t(z) * size_t(bricks_.y) + size_t(y)) * size_t(bricks_.x) + size_t(x); };
-    for (int axis = 0; axis < 3; ++axis) {
-      tmp = occupied_;
-      const int len = axis == 0 ? bricks_.x : (axis == 1 ? bricks_.y : bricks_.z);
-      for (int z = 0; z < bricks_.z; ++z)
-        for (int y = 0; y < bricks_.y; ++y)
-          for (int x = 0; x < bricks_.x; ++x) {
-            int pos = axis == 0 ? x : (axis == 1 ? y : z);
-            uint8_t any = 0;
-            for (int d = std::max(0, pos - r); d <= std::min(len - 1, pos + r) && !any; ++d)
-              any = axis == 0 ? tmp[idx(d, y, z)] : (axis == 1 ? tmp[idx(x, d, z)] : tmp[idx(x, y, d)]);
-            occupied_[idx(x, y, z)] = any;
-          }
-    }
-  }
+  // Chebyshev distance transform on the brick grid: two raster passes over the 13 causal neighbours each way
+  // give the exact L-infinity distance to the nearest visible brick.
+  distance_.assign(n, 255);
+  auto idx = [&](int x, int y, int z) { return (size_t(z) * size_t(bricks_.y) + size_t(y)) * size_t(bricks_.x) + size_t(x); };
+  for (size_t b = 0; b < n; ++b)
+    if (visible[b]) distance_[b] = 0;
+  auto relax = [&](int x, int y, int z, int sign) {
+    uint8_t best = distance_[idx(x, y, z)];
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          // causal neighbours: those already visited in this pass's scan order
+          int order = dz * 9 + dy * 3 + dx;
+          if (order * sign >= 0) continue;
+          int nx = x + dx, ny = y + dy, nz = z + dz;
+          if (nx < 0 || ny < 0 || nz < 0 || nx >= bricks_.x || ny >= bricks_.y || nz >= bricks_.z) continue;
+          int d = distance_[idx(nx, ny, nz)] + 1;
+          if (d < best) best = uint8_t(d);
+        }
+    distance_[idx(x, y, z)] = best;
+  };
+  for (int z = 0; z < bricks_.z; ++z)
+    for (int y = 0; y < bricks_.y; ++y)
+      for (int x = 0; x < bricks_.x; ++x) relax(x, y, z, +1);
+  for (int z = bricks_.z - 1; z >= 0; --z)
+    for (int y = bricks_.y - 1; y >= 0; --y)
+      for (int x = bricks_.x - 1; x >= 0; --x) relax(x, y, z, -1);
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
 double EmptySpaceMap::occupied_fraction() const {
-  if (occupied_.empty()) return 1.0;
+  if (distance_.empty()) return 1.0;
   size_t k = 0;
-  for (uint8_t o : occupied_) k += o;
-  return double(k) / double(occupied_.size());
+  for (uint8_t d : distance_) k += d == 0;
+  return double(k) / double(distance_.size());
 }
 
 }  // namespace fdvr

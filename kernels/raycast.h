@@ -170,7 +170,16 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
     // Crop to the TF-visible box: steps before it or after it would all be transparent. Segments are still
     // clipped to the ray's own interval, so the samples that remain are exactly those of the uncropped ray.
     float t_end = ray.t1;
-    if (skip.occupied) {
+    // DoF rays march through the blur margin, but the centre sample must see the volume's own interval, exactly
+    // as a full-focus ray does: its segment is clipped to the unwidened interval, so an in-focus step of a DoF
+    // ray composites the same sample with the same length as full focus.
+    float in_t0 = ray.t0, in_t1 = ray.t1;
+    if constexpr (kBlur && Dof) {
+      Ray inner = setup_ray(p, px, py, false);
+      in_t0 = inner.t0;
+      in_t1 = inner.t1;
+    }
+    if (skip.distance) {
       Ray vis = ray;
       clip_to_box(vis, skip.visible_lo, skip.visible_hi);
       if (!(vis.t1 > vis.t0)) {
@@ -196,27 +205,58 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
       if (!(tb > ta)) continue;
       float ds = tb - ta, t = 0.5f * (ta + tb);
       Vec3 x = ray.origin_i + ray.dir_i * t;
-      if (skip.occupied && !brick_occupied(skip, x)) {
-        // Every sample until the ray leaves this brick has opacity exactly 0: jump to the first step beyond it.
-        float t_exit = brick_exit(x, ray.origin_i, ray.dir_i, t);
-        float s_next = ceilf(t_exit / step - jitter - kf);
-        if (s_next > float(s)) s = int(s_next) - 1;
-        continue;
-      }
-      if constexpr (CountStats) ++cnt.steps;
-      // DoF alone knows the blur level before fetching anything: a blurred step then needs no centre sample.
+      // DoF alone knows the blur level from the depth before fetching anything.
       constexpr bool kDepthOnly = kBlur && Dof && !Tfbb;
       int n_depth = 1;
-      if constexpr (kDepthOnly) n_depth = dof_blur_level(p.lens, t * ray.cos_theta);
-      Sample centre{};
-      // Without blur the ray's interval lies inside the crop box and clip planes (setup_ray), so the centre
-      // needs no inside test; blurred rays also march through the margin outside.
-      if (!kDepthOnly || n_depth == 1) centre = sample_at<Sampler, Shade, CountStats, !kBlur>(p, vol, tf, x, ds, cnt);
+      if constexpr (kBlur && Dof) n_depth = dof_blur_level(p.lens, t * ray.cos_theta);
+      // The centre's own segment: clipped to the unwidened interval on DoF rays (see in_t0 above).
+      float ca = ta, cb = tb;
+      if constexpr (kBlur && Dof) {
+        ca = maxf(ta, in_t0);
+        cb = minf(tb, in_t1);
+      }
+      const bool centre_clipped = cb > ca && (ca != ta || cb != tb);
+      if (skip.distance) {
+        int d = brick_distance(skip, x);
+        // A straddling segment's clipped centre may sit in another brick than x: it must be empty too.
+        if (centre_clipped && brick_distance(skip, ray.origin_i + ray.dir_i * (0.5f * (ca + cb))) == 0) d = 0;
+        if (d > 0) {
+          // The brick is empty. Jump to its exit when no step until then can sample anything visible: without
+          // blur always; with DoF when the nearest visible brick lies beyond the kernel's reach at every depth up
+          // to the exit. The CoC falls towards the focus band and grows beyond it, so the reach over [t, t_exit]
+          // is largest at one of the two ends.
+          const float t_exit = brick_exit(x, ray.origin_i, ray.dir_i, t);
+          int reach_bricks = 0;
+          if constexpr (kBlur && Dof) {
+            const float pixel = maxf(length(kr), length(ku));
+            const float l0 = t * ray.cos_theta, l1 = t_exit * ray.cos_theta;
+            const int n1 = dof_blur_level(p.lens, l1);
+            const float r0 = n_depth > 1 ? (0.70710678f * float(n_depth - 1) + 1.f) * pixel * l0 : 0.f;
+            const float r1 = n1 > 1 ? (0.70710678f * float(n1 - 1) + 1.f) * pixel * l1 : 0.f;
+            reach_bricks = int(ceilf(maxf(r0, r1) * (1.f / kBrickSize)));
+          }
+          if (d > reach_bricks) {
+            float s_next = ceilf(t_exit / step - jitter - kf);
+            if (s_next > float(s)) s = int(s_next) - 1;
+            continue;
+          }
+        }
+      }
+      if constexpr (CountStats) ++cnt.steps;
+      // A blurred DoF-only step needs no centre sample.
+      Sample centre{{p.empty_rgba.x, p.empty_rgba.y, p.empty_rgba.z}, 0.f, 1};
+      if (!kDepthOnly || n_depth == 1) {
+        // Without blur the ray's interval lies inside the crop box and clip planes (setup_ray), so the centre
+        // needs no inside test; blurred rays also march through the margin outside.
+        if (cb > ca)
+          centre = sample_at<Sampler, Shade, CountStats, !kBlur>(p, vol, tf, ray.origin_i + ray.dir_i * (0.5f * (ca + cb)),
+                                                                 cb - ca, cnt);
+      }
       Sample out = centre;
       if constexpr (kBlur) {
         float Lp = t * ray.cos_theta;
         int n = 1;
-        if constexpr (Dof && Tfbb) n = combined_blur_level(centre.blur, dof_blur_level(p.lens, Lp));
+        if constexpr (Dof && Tfbb) n = combined_blur_level(centre.blur, n_depth);
         else if constexpr (Dof) n = n_depth;
         else n = centre.blur > p.lens.n_max ? p.lens.n_max : centre.blur;
         if (n > 1) {

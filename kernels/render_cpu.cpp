@@ -56,7 +56,7 @@ class CpuRenderer final : public Renderer {
     SkipGridView skip;
     if (p.empty_space_skipping) {
       const float reach = variant.sampling != KernelSampling::None ? p.blur_reach_index : 0.f;
-      skip_map_.update(table_, reach);
+      skip_map_.update(table_);
       skip = skip_map_.view(reach);
     }
     dispatch_variant(variant, [&](auto k, auto dof, auto tfbb, auto shade) {

@@ -159,10 +159,9 @@ class CudaRenderer final : public Renderer {
     SkipGridView skip;
     if (p.empty_space_skipping) {
       const float reach = variant.sampling != KernelSampling::None ? p.blur_reach_index : 0.f;
-      if (skip_map_.update(table_, reach))
-        occupancy_.upload(skip_map_.occupancy().data(), skip_map_.occupancy().size());
+      if (skip_map_.update(table_)) occupancy_.upload(skip_map_.distances().data(), skip_map_.distances().size());
       skip = skip_map_.view(reach);
-      skip.occupied = occupancy_.ptr;
+      skip.distance = occupancy_.ptr;
     }
     dim3 block(16, 8), grid((W + 15) / 16, (H + 7) / 8);
     check(cudaEventRecord(start_), "cudaEventRecord");

@@ -47,6 +47,7 @@ struct RenderParams {
   LensParams lens;
   KernelSampling sampling = KernelSampling::None;
   bool dof = false;              // blur from depth (thin lens)
+  int dof_max_blur = 30;         // largest DoF blur level over the volume's depth range; DoF is inactive when 1
   bool tfbb = false;             // blur from the TF material
   int tfbb_max_blur = 1;         // largest material blur level; TFBB is inactive (plain variant) when it is 1
   FbccMode fbcc = FbccMode::None;

@@ -13,7 +13,8 @@ std::string KernelVariant::name() const {
 KernelVariant select_variant(const RenderParams& p) {
   KernelVariant v;
   v.shading = p.shading;
-  v.dof = p.dof && p.lens.aperture_mm > 0.f;  // Phi = 0 is exactly full focus: no DoF work at all
+  // Phi = 0 is exactly full focus: no DoF work at all; nor when the whole volume lies in the in-focus band.
+  v.dof = p.dof && p.lens.aperture_mm > 0.f && p.dof_max_blur > 1;
   v.tfbb = p.tfbb && p.tfbb_max_blur > 1;  // every material sharp: TFBB changes nothing, so run without it
   if (v.dof || v.tfbb) v.sampling = p.sampling == KernelSampling::None ? KernelSampling::Stochastic : p.sampling;
   return v;

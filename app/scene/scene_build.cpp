@@ -159,6 +159,7 @@ RenderParams build_render_params(const Scene& s, const Volume& v) {
   const bool dof_active = p.dof && p.lens.aperture_mm > 0.f;
   const int n_dof = dof_active ? std::max(dof_blur_level(p.lens, near_depth), dof_blur_level(p.lens, far_depth)) : 1;
   const int n_tfbb = p.tfbb ? p.tfbb_max_blur : 1;
+  p.dof_max_blur = n_dof;
   if (dof_active) {
     p.blur_margin_index = reach_index(std::max(n_dof, n_tfbb));
     p.max_steps = int(std::min(1.0e8, double(p.max_steps) + 4.0 * double(p.blur_margin_index * min_spacing) / double(p.step_mm)));

@@ -84,13 +84,9 @@ TEST(ExtremeLens, InFocusBandCoveringTheVolumeIsFullFocus) {
 // DoF rays march through the blur margin outside the volume (design section 4). A sample in focus (n = 1) must
 // still count only the part of its segment inside the volume. Expected: every in-focus DoF ray of a homogeneous
 // box composites to 1 - exp(-sigma * chord), exactly like the full-focus ray.
-// KNOWN DEFECT (renderer, kernels/raycast.h), disabled until fixed: DoF rays clip their segments to the ray's
-// interval widened by blur_margin_index, not to the volume, so the segment that straddles a face is sampled at
-// its unclipped midpoint with the full step length (or not at all when that midpoint falls outside): up to one
-// step of extra or missing opacity at each face. Here alpha differs from full focus by up to 0.27 (sigma * step
-// = 0.35). The bench's variant overhead shows the same on real scans (max diff 0.018 on bonsai, 0.002 on
-// engine with every sample in focus). Run with --gtest_also_run_disabled_tests.
-TEST(ExtremeLens, DISABLED_InFocusDofRaysClipTheirSegmentsAtTheVolumeFaces) {
+// (Found by this test: DoF rays used to clip the centre's segment to the widened margin interval, so the
+// segment straddling a face was sampled at its unclipped midpoint with the full step: alpha off by up to 0.27.)
+TEST(ExtremeLens, InFocusDofRaysClipTheirSegmentsAtTheVolumeFaces) {
   Volume v = box_volume({16, 16, 16}, {1, 1, 1});
   TransferTable t = constant_sigma_table(0.5);
   RenderParams p = camera_params(v, {3, 2, -40}, {-3, -2, 40}, 30.f, 24, 24, 0.7f);
