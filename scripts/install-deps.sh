@@ -20,6 +20,8 @@ packages=(
   libhidapi-dev libevdev-dev libusb-1.0-0-dev libgpiod-dev
   # study mode
   libsqlite3-dev libboost-math-dev gnuplot-nox
+  # hardening: libFuzzer harnesses (clang's -fsanitize=fuzzer runtime, OpenMP for clang)
+  clang libclang-rt-14-dev libomp-dev
 )
 # Nothing to do when every package is already there (keeps repeated runs and offline machines quiet).
 missing=()
