@@ -136,6 +136,8 @@ Scene StudyMode::scene() const {
   // (the angiography preset ships 1/5/9): a full-focus case must stay full focus.
   if (!s.effects.tfbb)
     for (Material& m : s.tf.materials) m.blur = 1;
+  // The kiosk's yaw control spans [-180, 180] and would clamp a case's yaw of 200 to 180: wrap it instead.
+  s.camera.yaw_deg = float(std::remainder(double(s.camera.yaw_deg), 360.0));
   return s;
 }
 
