@@ -604,6 +604,9 @@ int Kiosk::run() {
     if (idle && study_ && study_->needs_redraw(now)) {  // the study screen changed over a frozen image
       presenter_->draw(display_->framebuffer(), display_->width(), display_->height());
       study_->draw(display_->width(), display_->height(), now);
+      if (!opt_.screenshot_path.empty())
+        screenshot_ = read_framebuffer_rgba(display_->width(), display_->height()), shot_w_ = display_->width(),
+        shot_h_ = display_->height();
       display_->present();
     }
 #endif

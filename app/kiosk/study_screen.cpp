@@ -98,7 +98,7 @@ void draw_study_screen(const StudyScreen& s, int w, int h) {
   if (!s.title.empty()) centred_text(dl, em * 0.8f, 0.5f * W, s.banner.empty() ? em * 0.5f : em * 2.7f, W - em, dim, s.title);
   if (!s.body.empty()) centred_text(dl, em, 0.5f * W, H * 0.28f, std::min(W - 2 * em, em * 28.f), white, s.body);
   if (s.time_left_fraction >= 0) {
-    const float y = H - em * 0.9f, x0 = em, x1 = W - em;
+    const float y = H - em * 0.45f, x0 = em, x1 = W - em;  // below the footer line
     dl->AddRectFilled(ImVec2(x0, y), ImVec2(x1, y + em * 0.3f), IM_COL32(60, 60, 60, 200));
     dl->AddRectFilled(ImVec2(x0, y), ImVec2(x0 + float(std::clamp(s.time_left_fraction, 0.0, 1.0)) * (x1 - x0), y + em * 0.3f),
                       IM_COL32(90, 160, 255, 230));
@@ -108,7 +108,7 @@ void draw_study_screen(const StudyScreen& s, int w, int h) {
     dl->AddRect(ImVec2(b.x0, b.y0), ImVec2(b.x1, b.y1), IM_COL32(150, 190, 255, 255), em * 0.3f, 0, 2.f);
     centred_text(dl, em, 0.5f * (b.x0 + b.x1), 0.5f * (b.y0 + b.y1) - 0.55f * em, b.x1 - b.x0, white, b.label);
   }
-  if (!s.footer.empty()) centred_text(dl, em * 0.55f, 0.5f * W, H - em * 0.6f - em * 0.55f * 1.15f, W - em, dim, s.footer);
+  if (!s.footer.empty()) centred_text(dl, em * 0.55f, 0.5f * W, H - em * 1.3f, W - em, dim, s.footer);
   ImGui::Render();
   glViewport(0, 0, w, h);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
