@@ -8,10 +8,12 @@
 #if FOCUSDVR_HAVE_DICOM
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 #include <spdlog/spdlog.h>
@@ -179,6 +181,9 @@ std::vector<float> read_pixels(const SliceHeader& h, const ValueMapping& m) {
   return out;
 }
 
+std::uint16_t le16(const unsigned char* p) { return std::uint16_t(p[0] | p[1] << 8); }
+std::uint32_t le32(const unsigned char* p) { return le16(p) | std::uint32_t(le16(p + 2)) << 16; }
+
 std::vector<std::string> regular_files(const std::string& folder) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -193,9 +198,44 @@ std::vector<std::string> regular_files(const std::string& folder) {
 
 }  // namespace
 
+bool dicom_meta_header_complete(const std::string& file, std::string& why) {
+  // Walks the group-0002 elements as GDCM does (explicit VR when the VR bytes are letters, else implicit),
+  // from after the "DICM" preamble or, without one, from the start. GDCM then reads one more tag.
+  std::ifstream f(file, std::ios::binary);
+  std::vector<unsigned char> b(std::size_t(1) << 16);
+  f.read(reinterpret_cast<char*>(b.data()), std::streamsize(b.size()));
+  const std::size_t n = std::size_t(f.gcount());
+  std::size_t at = n >= 132 && std::memcmp(&b[128], "DICM", 4) == 0 ? 132 : 0;
+  if (at == 0 && (n < 4 || le16(&b[0]) != 0x0002)) return true;  // no meta group: nothing GDCM asserts on
+  for (;;) {
+    if (at + 4 > n) return why = "the file ends inside its file meta header", false;
+    if (le16(&b[at]) != 0x0002) return true;
+    const bool explicit_vr = at + 6 <= n && std::isupper(b[at + 4]) && std::isupper(b[at + 5]);
+    const std::string vr = explicit_vr ? std::string(reinterpret_cast<const char*>(&b[at + 4]), 2) : "";
+    const bool long_vr = vr == "OB" || vr == "OW" || vr == "OF" || vr == "OD" || vr == "OL" || vr == "OV" ||
+                         vr == "SQ" || vr == "UT" || vr == "UN" || vr == "UC" || vr == "UR" || vr == "SV" ||
+                         vr == "UV";
+    const std::size_t head = explicit_vr ? (long_vr ? 12 : 8) : 8;
+    if (at + head > n) return why = "the file ends inside its file meta header", false;
+    const std::uint64_t length = !explicit_vr ? le32(&b[at + 4]) : long_vr ? le32(&b[at + 8]) : le16(&b[at + 6]);
+    if (vr == "SQ" || length == 0xffffffffu) return why = "a sequence or undefined length in the file meta header", false;
+    if (at + head + length > n) return why = "the file meta header is truncated or longer than 64 KiB", false;
+    at += head + std::size_t(length);
+  }
+}
+
 Volume load_dicom_series(const std::string& folder, const LoadOptions& options) {
-  std::vector<std::string> files = regular_files(folder);
-  if (files.empty()) throw InputError(folder + ": empty folder (no DICOM slices)");
+  std::vector<std::string> all_files = regular_files(folder);
+  if (all_files.empty()) throw InputError(folder + ": empty folder (no DICOM slices)");
+  std::vector<std::string> files, broken;
+  for (const auto& f : all_files) {
+    std::string why;
+    if (dicom_meta_header_complete(f, why)) files.push_back(f);
+    else broken.push_back(f), spdlog::warn("{}: ignoring {}: {}", folder, name_of(f), why);
+  }
+  if (files.empty())
+    throw InputError(folder + ": no readable DICOM file among its " + std::to_string(all_files.size()) +
+                     " file(s) (" + join_names(broken) + ": incomplete file meta header)");
 
   gdcm::Scanner scanner;
   for (const auto& tag : {kSeriesUid, kModality, kRows, kCols, kPixelSpacing, kPosition, kOrientation, kSlope,

@@ -14,4 +14,9 @@ Volume load_nifti(const std::string& path, const LoadOptions& options);
 // A folder of DICOM slices of one series, resampled onto an even grid when the stack is tilted or unevenly spaced.
 Volume load_dicom_series(const std::string& folder, const LoadOptions& options);
 
+// Whether the file's DICOM file meta group (0002,xxxx) lies wholly inside the file. Debian's GDCM is built
+// with assert() on, and it aborts the whole program on a file that ends inside that group (found by
+// fuzzing), so load_dicom_series skips such files before GDCM sees them. `why` says what is wrong.
+bool dicom_meta_header_complete(const std::string& file, std::string& why);
+
 }  // namespace fdvr

@@ -86,8 +86,8 @@ void replace_string(gdcm::DataSet& ds, std::uint16_t group, std::uint16_t elemen
 }
 
 std::string ds_triplet(double x, double y, double z) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "%.4f\\%.4f\\%.4f", x, y, z);
+  char buf[96];  // %.10g: DS values hold at most 16 characters; absurd magnitudes still fit
+  std::snprintf(buf, sizeof buf, "%.10g\\%.10g\\%.10g", x, y, z);
   return buf;
 }
 
@@ -96,14 +96,17 @@ std::string ds_triplet(double x, double y, double z) {
 // Input: a 16-byte control block, then one DICOM file. The file is replicated into a series of 1 to 4
 // slices whose positions, spacing, tilt, orientation and rescale come from the control block, so the
 // fuzzer explores sorting, uneven gaps, duplicate positions, gantry tilt (in-plane shifts) and odd
-// rescales with a file GDCM can read. When GDCM cannot read the file it is written alone, unchanged.
+// rescales with a file GDCM can read. The file is first loaded alone, unchanged; only a file the loader
+// accepts is replicated.
 //   byte 0      slice count - 1 (mod 4)
 //   bytes 1-3   int8 step between slices along x, y, z (quarter mm)
 //   bytes 4-7   int8 extra offset along z per slice (tenth mm): uneven gaps, duplicates, reversals
 //   byte 8      flags: 1 slope from byte 9, 2 intercept from byte 10, 4 orientation tilted by byte 11,
 //               8 a non-DICOM file beside the slices, 16 the last slice in another series
 //   bytes 9-11  slope (byte-128)/16, intercept byte*8-1024, tilt angle byte*360/256 degrees
-//   bytes 12-15 unused (room for the fuzzer)
+//   byte 8 also: 32 keep the file's own ImagePositionPatient (so its text is fuzzed too)
+//   byte 12     scale of the steps and offsets: times 2^(byte % 64), up to absurd distances
+//   bytes 13-15 unused (room for the fuzzer)
 void dicom_series(const std::uint8_t* data, std::size_t size) {
   ByteReader in(data, size);
   std::string control = in.take_bytes(16);
@@ -113,22 +116,31 @@ void dicom_series(const std::uint8_t* data, std::size_t size) {
   std::string folder = fresh_scratch_subdir("series");
   std::string file(reinterpret_cast<const char*>(in.rest()), in.remaining());
 
+  // First the file alone, through the loader: that is the real path for any file. Only a file the loader
+  // accepted is replicated: the harness's own full GDCM read would otherwise trip over what the loader
+  // rightly refuses (GDCM asserts on truncated meta headers, allocates what a corrupt length claims).
+  std::string raw = write_scratch_file("series/raw.dcm", file.data(), file.size());
+  try {
+    load_volume(folder, fuzz_load_options());
+  } catch (const InputError& e) {
+    note_rejected(e.what());
+    return;
+  }
+  std::remove(raw.c_str());
   gdcm::Reader reader;
   std::istringstream stream(file);
   reader.SetStream(stream);
-  if (!reader.Read()) {
-    write_scratch_file("series/raw.dcm", file.data(), file.size());
-    load_expecting_input_errors(folder);
-    return;
-  }
+  if (!reader.Read()) return;
   const int slices = 1 + u8(0) % 4;
   const std::uint8_t flags = u8(8);
   for (int k = 0; k < slices; ++k) {
     // gdcm::File is reference counted: the writer takes a reference, so the copy must live on the heap.
     gdcm::SmartPointer<gdcm::File> copy = new gdcm::File(reader.GetFile());
     gdcm::DataSet& ds = copy->GetDataSet();
-    double x = 0.25 * s8(1) * k, y = 0.25 * s8(2) * k, z = 0.25 * s8(3) * k + 0.1 * s8(4 + k);
-    replace_string(ds, 0x0020, 0x0032, gdcm::VR::DS, ds_triplet(x, y, z));
+    const double scale = std::ldexp(1.0, u8(12) % 64);
+    double x = 0.25 * s8(1) * k * scale, y = 0.25 * s8(2) * k * scale;
+    double z = (0.25 * s8(3) * k + 0.1 * s8(4 + k)) * scale;
+    if (!(flags & 32)) replace_string(ds, 0x0020, 0x0032, gdcm::VR::DS, ds_triplet(x, y, z));
     if (flags & 4) {
       double a = u8(11) * 2.0 * M_PI / 256.0;
       replace_string(ds, 0x0020, 0x0037, gdcm::VR::DS,
