@@ -11,6 +11,10 @@
 
 #if FOCUSDVR_HAVE_CUDA
 #include "cuda_present.h"
+#else
+namespace fdvr {
+class CudaGlTexture {};  // never made without CUDA; complete so unique_ptr's deleter compiles
+}  // namespace fdvr
 #endif
 
 namespace fdvr {
