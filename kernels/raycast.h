@@ -179,6 +179,7 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
       in_t0 = inner.t0;
       in_t1 = inner.t1;
     }
+    float t_visible_until = -1.f;  // the ray is in a visible brick until this parameter
     if (skip.distance) {
       Ray vis = ray;
       clip_to_box(vis, skip.visible_lo, skip.visible_hi);
@@ -216,7 +217,8 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
         cb = minf(tb, in_t1);
       }
       const bool centre_clipped = cb > ca && (ca != ta || cb != tb);
-      if (skip.distance) {
+      // Inside a visible brick nothing can be skipped until the ray leaves it: look the grid up once per brick.
+      if (skip.distance && t >= t_visible_until) {
         int d = brick_distance(skip, x);
         // A straddling segment's clipped centre may sit in another brick than x: it must be empty too.
         if (centre_clipped && brick_distance(skip, ray.origin_i + ray.dir_i * (0.5f * (ca + cb))) == 0) d = 0;
@@ -240,6 +242,8 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
             if (s_next > float(s)) s = int(s_next) - 1;
             continue;
           }
+        } else if (!centre_clipped) {
+          t_visible_until = brick_exit(x, ray.origin_i, ray.dir_i, t);
         }
       }
       if constexpr (CountStats) ++cnt.steps;
