@@ -1,0 +1,173 @@
+#!/usr/bin/env python3
+"""Soak test of the headless kiosk (issue "Hardening", part 4): one kiosk process runs for DURATION seconds of wall
+time with random control events every ~200 ms (time-compressed use), preset, FBCC, edge and blur changes, focus
+sweeps, progressive refinement between bursts, volume changes (the config's scene is switched and the kiosk
+reloaded with SIGHUP every 5 minutes) and a replayed ShuttleXpress capture that unplugs and replugs CYCLES times.
+Every 10 s it samples the kiosk's resident memory and open file descriptors; at the end it writes a markdown report.
+
+    scripts/soak/soak.py [--duration 3700] [--cycles 1000] [--out results/soak-DATE.md] [--kiosk build/app/kiosk/focusdvr]
+
+The kiosk runs with one OpenMP thread at low priority so the machine stays usable."""
+import argparse
+import datetime
+import json
+import os
+import random
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+SCENE_A = """[volume]\nsource = "phantom:ct-angiography"\nphantom_size = 64\n[tf]\npreset = "ct-angiography"\n"""
+SCENE_B = """[volume]\nsource = "phantom:sphere"\nphantom_size = 48\n[tf]\nunits = "raw"\n[[tf.material]]
+name = "ball"\ncolor = [0.9, 0.8, 0.6]\nopacity = [[0.2, 0.0], [1.0, 0.1]]\nblur = 4\n"""
+
+
+def make_capture(path, cycles, duration):
+    """A ShuttleXpress capture (hid-recorder format) with `cycles` unplug/replug pairs spread over `duration`."""
+    header = [l for l in open(os.path.join(ROOT, "tests/input/fixtures/shuttlexpress_unplug.hid")) if l[:2] in ("R:", "N:", "I:")]
+    period = duration / cycles
+    jog = 0
+    with open(path, "w") as f:
+        f.write("# soak: %d unplug/replug cycles\n" % cycles)
+        f.writelines(header)
+        for i in range(cycles):
+            t = i * period
+            for k in range(2):
+                jog = (jog + 1) % 256
+                f.write("E: %013.6f 5 00 %02x 00 00 00\n" % (t + 0.05 * k, jog))
+            f.write("# focusdvr: unplug\n# focusdvr: replug\n")
+
+
+def make_script(path, duration, rng):
+    lines, t = [], 0
+    controls = [("camera.yaw", "add", lambda: rng.uniform(-20, 20)), ("camera.pitch", "add", lambda: rng.uniform(-5, 5)),
+                ("focus_distance", "add", lambda: rng.uniform(-30, 30)), ("aperture", "set", lambda: rng.uniform(0, 40)),
+                ("focus_half_range", "set", lambda: rng.uniform(0, 20)), ("material.blur", "add", lambda: rng.choice([-1, 1])),
+                ("material.select", "add", lambda: 1), ("camera.zoom", "add", lambda: rng.uniform(-0.2, 0.2))]
+    triggers = ["fbcc.mode", "edge.color", "preset.next", "focus.pick"]
+    while t < duration * 1000:
+        burst = rng.randint(5, 40)  # a burst of moves, then a pause for progressive refinement
+        for _ in range(burst):
+            t += rng.randint(30, 250)
+            r = rng.random()
+            if r < 0.75:
+                name, change, val = rng.choice(controls)
+                lines.append("%d %s %s %.3f" % (t, name, change, val()))
+            elif r < 0.95:
+                lines.append("%d %s trigger" % (t, rng.choice(triggers)))
+            else:
+                lines.append("%d focus.sweep hold 1" % t)
+                t += rng.randint(500, 3000)
+                lines.append("%d focus.sweep hold 0" % t)
+        t += rng.randint(500, 4000)
+        if rng.random() < 0.02:
+            lines.append("%d reset trigger" % t)
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    return len(lines)
+
+
+def sample(pid):
+    with open("/proc/%d/status" % pid) as f:
+        rss = next(int(l.split()[1]) for l in f if l.startswith("VmRSS:"))
+    return rss, len(os.listdir("/proc/%d/fd" % pid))
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--duration", type=float, default=3700.0)
+    ap.add_argument("--cycles", type=int, default=1000)
+    ap.add_argument("--kiosk", default=os.path.join(ROOT, "build/app/kiosk/focusdvr"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "results", "soak-%s.md" % datetime.date.today().isoformat()))
+    ap.add_argument("--seed", type=int, default=7)
+    a = ap.parse_args()
+    rng = random.Random(a.seed)
+    work = tempfile.mkdtemp(prefix="focusdvr-soak-")
+    for name, text in (("a.toml", SCENE_A), ("b.toml", SCENE_B)):
+        open(os.path.join(work, name), "w").write(text)
+    config = os.path.join(work, "kiosk.toml")
+
+    def write_config(scene):
+        open(config, "w").write('[scene]\npath = "%s"\nbindings = "%s"\n' % (
+            os.path.join(work, scene), os.path.join(ROOT, "config/bindings/shuttle.toml")))
+
+    write_config("a.toml")
+    capture = os.path.join(work, "soak.hid")
+    make_capture(capture, a.cycles, a.duration - 60)
+    script = os.path.join(work, "soak.script")
+    events = make_script(script, a.duration, rng)
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    cmd = ["nice", "-n", "10", a.kiosk, "--config", config, "--display", "headless", "--size", "160x120", "--backend",
+           "cpu", "--script", script, "--replay", capture, "--dump-state", os.path.join(work, "dump.json"),
+           "--state-file", os.path.join(work, "state.toml"), "--snapshot-dir", work]
+    log = open(os.path.join(work, "kiosk.log"), "w")
+    proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env)
+    pid = proc.pid
+    try:  # nice execs the kiosk, so the pid is the kiosk's
+        start = time.time()
+        samples, reloads, scene = [], 0, "a.toml"
+        next_reload = start + 300
+        while proc.poll() is None:
+            now = time.time()
+            try:
+                rss, fds = sample(pid)
+                samples.append((now - start, rss, fds))
+            except (OSError, StopIteration):
+                pass
+            if now >= next_reload:
+                scene = "b.toml" if scene == "a.toml" else "a.toml"
+                write_config(scene)
+                os.kill(pid, signal.SIGHUP)
+                reloads += 1
+                next_reload += 300
+            if now - start > a.duration + 600:
+                proc.send_signal(signal.SIGTERM)
+                break
+            time.sleep(10)
+        rc = proc.wait(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    elapsed = time.time() - start
+    dump = {}
+    try:
+        dump = json.load(open(os.path.join(work, "dump.json")))
+    except (OSError, ValueError):
+        pass
+    warm = [s for s in samples if s[0] >= 300] or samples
+    rss0, rss1 = warm[0][1], warm[-1][1]
+    growth = 100.0 * (rss1 - rss0) / rss0 if rss0 else 0.0
+    peak = max(s[1] for s in samples) if samples else 0
+    fds = [s[2] for s in samples]
+    log_text = open(os.path.join(work, "kiosk.log")).read()
+    connects = log_text.count("connected") if "connected" in log_text else None
+    with open(a.out, "w") as f:
+        f.write("# Kiosk soak, %s\n\n" % datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"))
+        f.write("Command: `scripts/soak/soak.py --duration %g --cycles %d` (headless kiosk, CPU backend, 1 OpenMP "
+                "thread at nice 10, 160x120, on the 2-core development machine shared with builds).\n\n" % (a.duration, a.cycles))
+        f.write("| measure | value |\n|---|---|\n")
+        f.write("| wall time | %.0f s |\n| exit code | %s |\n| scripted control events | %d |\n" % (elapsed, rc, events))
+        f.write("| unplug/replug cycles in the replayed capture | %d |\n| volume changes (config switch + SIGHUP) | %d |\n" % (a.cycles, reloads))
+        f.write("| resident memory after 5 min warm-up / at the end / peak | %d / %d / %d KiB |\n" % (rss0, rss1, peak))
+        f.write("| resident memory growth after warm-up | %.2f %% (target < 1 %%) |\n" % growth)
+        f.write("| open file descriptors min / max | %s / %s |\n" % (min(fds) if fds else "-", max(fds) if fds else "-"))
+        f.write("| frames presented | %s |\n" % dump.get("frames", "-"))
+        lat = dump.get("latency_ms", {})
+        f.write("| control-to-present latency p50 / p99 | %s / %s ms over %s updates |\n" % (lat.get("p50", "-"), lat.get("p99", "-"), lat.get("count", "-")))
+        for k in ("frame_ms", "render_ms", "transfer_ms"):
+            if k in dump:
+                f.write("| %s | %s |\n" % (k, json.dumps(dump[k])))
+        f.write("\nResident memory and descriptors, every 10 s (t s, RSS KiB, fds), first and last 5 samples:\n\n```\n")
+        for s in samples[:5] + [None] + samples[-5:]:
+            f.write("...\n" if s is None else "%7.0f %8d %4d\n" % s)
+        f.write("```\n")
+    print(open(a.out).read())
+    sys.exit(0 if rc == 0 and growth < 1.0 else 1)
+
+
+if __name__ == "__main__":
+    main()
