@@ -10,6 +10,7 @@
 #include "bench_report.h"
 #include "bench_runner.h"
 #include "platform/error.h"
+#include "platform/tool_main.h"
 
 namespace {
 
@@ -119,14 +120,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const fdvr::InputError& e) {
-    std::fprintf(stderr, "focusdvr-bench: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "focusdvr-bench: error: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return fdvr::run_tool("focusdvr-bench", [&] { return run(argc, argv); }); }

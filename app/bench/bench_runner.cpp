@@ -22,13 +22,6 @@ namespace {
 const std::vector<std::string> kMethodNames = {"full-focus", "stochastic", "random", "stochastic-no-reflection",
                                                "full-kernel", "progressive-stochastic", "full-pipeline"};
 
-std::string read_text(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError(path + ": cannot open the scene file");
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -132,7 +125,7 @@ Scene load_bench_scene(const std::string& name_or_path, const BenchOptions& o, s
   if (!std::filesystem::exists(file)) file = (std::filesystem::path(o.scene_dir) / (name_or_path + ".toml")).string();
   if (!std::filesystem::exists(file))
     throw InputError("scene \"" + name_or_path + "\": neither a file nor a scene in " + o.scene_dir);
-  std::string text = apply_overrides(read_text(file), o.overrides);
+  std::string text = apply_overrides(read_scene_text(file), o.overrides);
   // Parsed once without an origin so a relative volume source stays as written: bench scenes name their
   // scans relative to the data folder, not to the scene file.
   Scene probe = parse_scene_text(text, "");

@@ -12,18 +12,11 @@
 #include "app/scene/scene_build.h"
 #include "kernels/renderer.h"
 #include "platform/error.h"
+#include "platform/tool_main.h"
 #include "platform/image/image_io.h"
 #include "platform/io/volume_io.h"
 
 namespace {
-
-std::string read_text(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw fdvr::InputError(path + ": cannot open the scene file");
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 int run(int argc, char** argv) {
   CLI::App app{"focusdvr-render: render one image of a CT scene with depth of field, TFBB and FBCC"};
@@ -57,7 +50,7 @@ int run(int argc, char** argv) {
   }
   if (out.empty()) throw fdvr::InputError("--out IMAGE.png is required");
 
-  std::string text = scene_path.empty() ? std::string() : read_text(scene_path);
+  std::string text = scene_path.empty() ? std::string() : fdvr::read_scene_text(scene_path);
   if (!volume_path.empty()) overrides.insert(overrides.begin(), "volume.source=\"" + volume_path + "\"");
   if (!preset.empty()) overrides.insert(overrides.begin(), "tf.preset=\"" + preset + "\"");
   fdvr::Scene scene = fdvr::parse_scene_text(fdvr::apply_overrides(text, overrides),
@@ -111,14 +104,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const fdvr::InputError& e) {
-    std::fprintf(stderr, "focusdvr-render: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "focusdvr-render: error: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return fdvr::run_tool("focusdvr-render", [&] { return run(argc, argv); }); }

@@ -62,17 +62,10 @@ void notify(const char* what) {
 #endif
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError(path + ": cannot open the scene file");
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 Scene load_kiosk_scene(const std::string& path, const std::vector<std::string>& overrides) {
   if (path.empty() && overrides.empty()) return default_scene();
-  const std::string text = path.empty() ? std::string() : read_text(path);
+  const std::string text = path.empty() ? std::string() : read_scene_text(path);
   return parse_scene_text(apply_overrides(text, overrides), path.empty() ? "<built-in>" : path);
 }
 
@@ -438,7 +431,7 @@ int Kiosk::run() {
     so.author = opt_.study_author;
     so.keyboard = parse_display_kind(cfg_.display) != DisplayKind::Headless;
     so.scene_overrides = opt_.scene_overrides;
-    if (!cfg_.scene_path.empty()) so.fallback_scene_text = read_text(cfg_.scene_path), so.fallback_scene_origin = cfg_.scene_path;
+    if (!cfg_.scene_path.empty()) so.fallback_scene_text = read_scene_text(cfg_.scene_path), so.fallback_scene_origin = cfg_.scene_path;
     study_ = std::make_unique<StudyMode>(so);
     study_->scene();       // a bad case scene is an error now, before the display opens
     cfg_.state_file.clear();   // every case starts from its own view

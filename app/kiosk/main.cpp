@@ -8,6 +8,7 @@
 
 #include "kiosk_app.h"
 #include "platform/error.h"
+#include "platform/tool_main.h"
 
 namespace {
 
@@ -61,14 +62,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const fdvr::InputError& e) {
-    std::fprintf(stderr, "focusdvr: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "focusdvr: error: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return fdvr::run_tool("focusdvr", [&] { return run(argc, argv); }); }

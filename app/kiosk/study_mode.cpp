@@ -30,19 +30,12 @@ bool pressed(const ControlEvent& e) {
   return e.change == ControlChange::Trigger || e.value > 0.5;  // hold/absolute: the press, not the release
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError(path + ": cannot open the scene file");
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 std::string case_scene_text(const study::Case& c, const std::string& study_path, std::string* origin) {
   if (!c.scene_file.empty()) {
     const std::string p = (std::filesystem::path(study_path).parent_path() / c.scene_file).lexically_normal().string();
     *origin = p;
-    return read_text(p);
+    return read_scene_text(p);
   }
   *origin = study_path + " case '" + c.id + "'";
   return c.scene_toml;

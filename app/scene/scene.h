@@ -91,6 +91,8 @@ struct Scene {
 // Parses a scene from a TOML table; `origin` names it in messages and anchors relative volume paths.
 Scene parse_scene(const toml::table& table, const std::string& origin);
 Scene load_scene_file(const std::string& path);
+// The text of a scene file; InputError naming the file when it cannot be read.
+std::string read_scene_text(const std::string& path);
 Scene parse_scene_text(const std::string& text, const std::string& origin);
 // The built-in default: the CT-angiography phantom with the angiography preset.
 Scene default_scene();

@@ -200,13 +200,15 @@ Scene parse_scene_text(const std::string& text, const std::string& origin) {
   return parse_scene(t, origin);
 }
 
-Scene load_scene_file(const std::string& path) {
+std::string read_scene_text(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError(path + ": cannot open the scene file");
   std::stringstream ss;
   ss << f.rdbuf();
-  return parse_scene_text(ss.str(), path);
+  return ss.str();
 }
+
+Scene load_scene_file(const std::string& path) { return parse_scene_text(read_scene_text(path), path); }
 
 Scene default_scene() {
   Scene s;
