@@ -40,7 +40,8 @@ std::vector<Line> split_lines(const std::string& text, bool& truncated) {
 bool parse_time(const std::string& s, std::int64_t& ns) {
   std::size_t dot = s.find('.');
   std::string sec = s.substr(0, dot), frac = dot == std::string::npos ? "" : s.substr(dot + 1);
-  if (sec.empty() || sec.size() > 12 || frac.size() > 9) return false;
+  // At most 9 digits of seconds (31 years): 12 overflowed int64 nanoseconds (found by fuzzing).
+  if (sec.empty() || sec.size() > 9 || frac.size() > 9) return false;
   for (char c : sec + frac)
     if (c < '0' || c > '9') return false;
   while (frac.size() < 9) frac += '0';

@@ -95,11 +95,15 @@ for h in "${names[@]}"; do
   # Fork mode with -ignore_*: a crash is saved and the run goes on, so one bug does not end the budget.
   start=$(date +%s)
   touch "$dir/logs/$h.start"
-  /usr/bin/time -f "%U %S" -o "$dir/logs/$h.time" \
+  # The harnesses' scratch files go to a private TMPDIR, removed afterwards (a crashed job leaves its own).
+  scratch=$dir/tmp/$h
+  mkdir -p "$scratch"
+  TMPDIR=$scratch /usr/bin/time -f "%U %S" -o "$dir/logs/$h.time" \
     "$bin" -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 \
     -print_funcs=0 -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -artifact_prefix="$art/" \
     "$corpus/$h" >"$log" 2>&1 || true
   wall=$(( $(date +%s) - start ))
+  rm -rf "$scratch"
   cpu=$(awk '{printf "%.0f", $1 + $2}' "$dir/logs/$h.time" 2>/dev/null || echo "$wall")
   execs=$(grep -oE '^#[0-9]+' "$log" | tail -1 | tr -d '#' || true)
   cov=$(grep -oE 'cov: [0-9]+' "$log" | tail -1 | cut -d' ' -f2 || true)
