@@ -27,8 +27,15 @@ printf 'leak:libgomp.so\nleak:libomp.so\n' >"$supp"
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$supp:print_suppressions=0}
 
 status=0
+# Tests that run the kiosk program load Mesa's EGL/llvmpipe driver, which leaves two 56-byte blocks at exit that
+# LeakSanitizer reports from an already unloaded library (no usable stack, so no suppression can name it without
+# hiding real leaks). Those tests run with leak detection off; ASan's memory errors and UBSan stay on for them.
+kiosk_runs='Kiosk(Headless|Window|Present|Replay)|StudyKiosk'
 # shellcheck disable=SC2086
-ctest --test-dir "$dir" --output-on-failure -j"$jobs" ${CTEST_ARGS:-} || status=$?
+ctest --test-dir "$dir" --output-on-failure -j"$jobs" -E "$kiosk_runs" ${CTEST_ARGS:-} || status=$?
+# shellcheck disable=SC2086
+ASAN_OPTIONS="detect_leaks=0:abort_on_error=1" ctest --test-dir "$dir" --output-on-failure -j"$jobs" -R "$kiosk_runs" \
+  ${CTEST_ARGS:-} || status=$?
 end=$(date +%s)
 echo "sanitize.sh: build $((built - start)) s, tests $((end - built)) s, total $((end - start)) s (exit $status)"
 exit $status
