@@ -2,6 +2,9 @@
 // clamp addressing), one thread per pixel, frames timed with CUDA events, accumulation on the device.
 #include <cuda_runtime.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -21,9 +24,10 @@ void check(cudaError_t e, const char* what) {
 
 struct CudaSampler {
   cudaTextureObject_t tex = 0;
+  float scale = 1.f;  // 1 / downsampling factor when the volume did not fit (see downsample())
   FDVR_HD float sample(Vec3 p) const {
 #ifdef __CUDA_ARCH__
-    return tex3D<float>(tex, p.x + 0.5f, p.y + 0.5f, p.z + 0.5f);
+    return tex3D<float>(tex, (p.x + 0.5f) * scale, (p.y + 0.5f) * scale, (p.z + 0.5f) * scale);
 #else
     (void)p;
     return 0.f;  // never called on the host: the host uses CpuSampler
@@ -101,8 +105,28 @@ class CudaRenderer final : public Renderer {
   Backend backend() const override { return Backend::Cuda; }
   std::string device_name() const override { return name_; }
 
-  void set_volume(const Volume& v) override {
+  void set_volume(const Volume& full) override {
     release_volume();
+    // A volume larger than the GPU's free memory is rendered downsampled (box-averaged 2x, 4x, ...) with a
+    // notice, never a failed allocation. FOCUSDVR_GPU_MEMORY_LIMIT_MB caps the memory considered (for tests).
+    size_t free_bytes = 0, total_bytes = 0;
+    check(cudaMemGetInfo(&free_bytes, &total_bytes), "cudaMemGetInfo");
+    if (const char* limit = std::getenv("FOCUSDVR_GPU_MEMORY_LIMIT_MB"))
+      free_bytes = std::min(free_bytes, size_t(std::strtoull(limit, nullptr, 10)) << 20);
+    const size_t budget = free_bytes / 10 * 8;  // headroom for frame buffers and tables
+    int factor = 1;
+    while (factor < 64 && full.voxel_count() / (size_t(factor) * factor * factor) * sizeof(float) > budget) factor *= 2;
+    Volume reduced;
+    if (factor > 1) {
+      reduced = downsample(full, factor);
+      std::fprintf(stderr, "focusdvr: notice: %s (%dx%dx%d, %.0f MiB) does not fit the GPU's %.0f MiB free; "
+                   "rendering it downsampled %dx (%dx%dx%d)\n", full.source.c_str(), full.dims.x, full.dims.y,
+                   full.dims.z, double(full.voxel_count() * sizeof(float)) / 1048576.0, double(free_bytes) / 1048576.0,
+                   factor, reduced.dims.x, reduced.dims.y, reduced.dims.z);
+    }
+    const Volume& v = factor > 1 ? reduced : full;
+    sampler_.scale = 1.f / float(factor);
+    downsampled_ = factor;
     cudaChannelFormatDesc desc = cudaCreateChannelDesc<float>();
     cudaExtent ext = make_cudaExtent(size_t(v.dims.x), size_t(v.dims.y), size_t(v.dims.z));
     check(cudaMalloc3DArray(&array_, &desc, ext), "cudaMalloc3DArray (volume larger than GPU memory?)");
@@ -122,7 +146,7 @@ class CudaRenderer final : public Renderer {
     td.readMode = cudaReadModeElementType;
     td.normalizedCoords = 0;
     check(cudaCreateTextureObject(&sampler_.tex, &res, &td, nullptr), "cudaCreateTextureObject");
-    skip_map_.build_minmax(v);
+    skip_map_.build_minmax(full);
   }
 
   void set_transfer(const TransferTable& t) override {
@@ -157,7 +181,8 @@ class CudaRenderer final : public Renderer {
     SamplingTables tabs{S_.ptr, P_.ptr};
     const KernelVariant variant = select_variant(p);
     SkipGridView skip;
-    if (p.empty_space_skipping) {
+    // A downsampled texture's trilinear footprint spans more than a full-resolution brick's apron: no skipping then.
+    if (p.empty_space_skipping && downsampled_ == 1) {
       const float reach = variant.sampling != KernelSampling::None ? p.blur_reach_index : 0.f;
       if (skip_map_.update(table_)) occupancy_.upload(skip_map_.distances().data(), skip_map_.distances().size());
       skip = skip_map_.view(reach);
@@ -247,6 +272,7 @@ class CudaRenderer final : public Renderer {
   DeviceBuffer<float4> frame_, sum_;
   cudaEvent_t start_{}, stop_{};
   int frames_ = 0, width_ = 0, height_ = 0;
+  int downsampled_ = 1;
 };
 
 }  // namespace

@@ -31,6 +31,30 @@ void value_range(const Volume& v, float& lo, float& hi) {
   if (lo > hi) lo = hi = 0.f;
 }
 
+Volume downsample(const Volume& v, int f) {
+  Volume r;
+  r.dims = {(v.dims.x + f - 1) / f, (v.dims.y + f - 1) / f, (v.dims.z + f - 1) / f};
+  r.units = v.units;
+  r.source = v.source + " (downsampled " + std::to_string(f) + "x)";
+  const float c = 0.5f * float(f - 1);
+  r.index_to_patient.A = v.index_to_patient.A;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r.index_to_patient.A.m[i][j] *= float(f);
+  r.index_to_patient.t = v.index_to_patient.point({c, c, c});
+  r.voxels.assign(r.voxel_count(), 0.f);
+  for (int k = 0; k < r.dims.z; ++k)
+    for (int j = 0; j < r.dims.y; ++j)
+      for (int i = 0; i < r.dims.x; ++i) {
+        double sum = 0.0;
+        int n = 0;
+        for (int dk = 0; dk < f && k * f + dk < v.dims.z; ++dk)
+          for (int dj = 0; dj < f && j * f + dj < v.dims.y; ++dj)
+            for (int di = 0; di < f && i * f + di < v.dims.x; ++di, ++n) sum += v.at(i * f + di, j * f + dj, k * f + dk);
+        r.voxels[r.index(i, j, k)] = float(sum / n);
+      }
+  return r;
+}
+
 bool invert(const Affine& a, Affine& inv) {
   const auto& m = a.A.m;
   double det = double(m[0][0]) * (double(m[1][1]) * m[2][2] - double(m[1][2]) * m[2][1]) -

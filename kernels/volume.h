@@ -38,6 +38,11 @@ std::size_t sanitize_voxels(Volume& v);
 // Smallest and largest finite voxel values.
 void value_range(const Volume& v, float& lo, float& hi);
 
+// The volume averaged over factor^3 blocks (edge blocks over the voxels they have): what a GPU renders when the full
+// volume does not fit its memory. Reduced voxel j is centred on original index factor * j + (factor - 1) / 2, so a
+// sample at original index p reads the reduced volume at (p + 0.5) / factor - 0.5.
+Volume downsample(const Volume& v, int factor);
+
 // Inverse of an affine map; returns false when it is singular.
 bool invert(const Affine& a, Affine& inverse);
 

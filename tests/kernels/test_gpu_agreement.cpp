@@ -76,5 +76,20 @@ TEST(CpuVsCuda, ProgressiveFramesAgree) {
   for (int c = 0; c < 3; ++c) EXPECT_LT(d.mean[c], kMeanTolerance);
 }
 
+TEST(CudaMemory, AVolumeLargerThanTheGpuIsRenderedDownsampled) {
+  if (std::string why = cuda_missing(); !why.empty()) GTEST_SKIP() << why;
+  // Pretend the GPU has 1 MiB free: the 64^3 float phantom (1 MiB) must be rendered downsampled 2x, not fail.
+  setenv("FOCUSDVR_GPU_MEMORY_LIMIT_MB", "1", 1);
+  std::vector<std::string> o = {"quality.width=96", "quality.height=96", "quality.empty_space_skipping=false"};
+  Image gpu = test::render_scene(test::kSmallAngio, o, Backend::Cuda).image;
+  unsetenv("FOCUSDVR_GPU_MEMORY_LIMIT_MB");
+  Image cpu = test::render_scene(test::kSmallAngio, o, Backend::Cpu).image;
+  ASSERT_TRUE(test::all_finite(gpu));
+  Diff d = compare(cpu, gpu);
+  std::printf("[cpu-vs-cuda] downsampled 2x: mean |diff| r,g,b = %.2e %.2e %.2e\n", d.mean[0], d.mean[1], d.mean[2]);
+  EXPECT_LT(d.mean[0], 0.05) << "a half-resolution rendering of the same scene";
+  EXPECT_GT(test::rmse(cpu, gpu), 1e-4) << "the GPU image must come from the reduced volume";
+}
+
 }  // namespace
 }  // namespace fdvr

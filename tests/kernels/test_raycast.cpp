@@ -176,3 +176,31 @@ TEST(EmptySpaceSkipping, StochasticStatisticsAreUnchanged) {
 
 }  // namespace
 }  // namespace fdvr
+
+namespace fdvr {
+namespace {
+
+TEST(Downsample, BoxAveragesAndKeepsTheGeometry) {
+  Volume v;
+  v.dims = {5, 4, 3};
+  v.index_to_patient.A = Mat3{{{0.5f, 0, 0}, {0, 0.5f, 0}, {0, 0, 2.f}}};
+  v.index_to_patient.t = {10, 20, 30};
+  v.voxels.resize(v.voxel_count());
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 5; ++i) v.voxels[v.index(i, j, k)] = float(i + 10 * j + 100 * k);
+  Volume r = downsample(v, 2);
+  ASSERT_EQ(r.dims.x, 3);
+  ASSERT_EQ(r.dims.y, 2);
+  ASSERT_EQ(r.dims.z, 2);
+  // Block (0,0,0) averages i in {0,1}, j in {0,1}, k in {0,1}: 0.5 + 5 + 50.
+  EXPECT_FLOAT_EQ(r.at(0, 0, 0), 55.5f);
+  // The edge block in i holds only i = 4; in k only k = 2.
+  EXPECT_FLOAT_EQ(r.at(2, 1, 1), 4.f + 25.f + 200.f);
+  // Reduced voxel j is centred on original index 2j + 0.5: the same patient point.
+  Vec3 a = r.index_to_patient.point({1, 1, 1}), b = v.index_to_patient.point({2.5f, 2.5f, 2.5f});
+  EXPECT_NEAR(length(a - b), 0.f, 1e-5f);
+}
+
+}  // namespace
+}  // namespace fdvr
