@@ -141,8 +141,15 @@ class Kiosk {
   QualityLevel level_;
   double frame_ms_ = 0, render_ms_ = 0;
   std::int64_t last_frame_ns_ = 0;
+  // Timing samples for the p50/p99 report, per presented frame. A kiosk runs for days, so each keeps only the most
+  // recent kMaxTimingSamples (the soak found unbounded vectors growing the resident memory by ~4% an hour).
+  static constexpr size_t kMaxTimingSamples = 1 << 15;
+  static void record(std::vector<double>& samples, double v) {
+    if (samples.size() >= kMaxTimingSamples) samples.erase(samples.begin(), samples.begin() + kMaxTimingSamples / 2);
+    samples.push_back(v);
+  }
   std::vector<double> latencies_ms_;
-  std::vector<double> frame_times_ms_, render_times_ms_, transfer_times_ms_;  // per presented frame
+  std::vector<double> frame_times_ms_, render_times_ms_, transfer_times_ms_;
   double transfer_ms_ = 0;
   std::vector<std::uint8_t> screenshot_;
   int shot_w_ = 0, shot_h_ = 0;
@@ -618,13 +625,13 @@ int Kiosk::run() {
       display_->present();
       const std::int64_t presented = now_ns();
       if (oldest_unpresented_ns_) {
-        latencies_ms_.push_back(double(presented - oldest_unpresented_ns_) * 1e-6);
+        record(latencies_ms_, double(presented - oldest_unpresented_ns_) * 1e-6);
         oldest_unpresented_ns_ = 0;
       }
       frame_ms_ = last_frame_ns_ ? double(presented - last_frame_ns_) * 1e-6 : render_ms_;
-      if (last_frame_ns_) frame_times_ms_.push_back(frame_ms_);
-      render_times_ms_.push_back(render_ms_);
-      transfer_times_ms_.push_back(transfer_ms_);
+      if (last_frame_ns_) record(frame_times_ms_, frame_ms_);
+      record(render_times_ms_, render_ms_);
+      record(transfer_times_ms_, transfer_ms_);
       last_frame_ns_ = presented;
       ++frames_;
       if (!ready_sent) {
