@@ -28,6 +28,7 @@
 #include "platform/error.h"
 #include "platform/image/image_io.h"
 #include "platform_report.h"
+#include "sample_window.h"
 #include "script.h"
 #include "state_file.h"
 #include "view_state.h"
@@ -141,15 +142,8 @@ class Kiosk {
   QualityLevel level_;
   double frame_ms_ = 0, render_ms_ = 0;
   std::int64_t last_frame_ns_ = 0;
-  // Timing samples for the p50/p99 report, per presented frame. A kiosk runs for days, so each keeps only the most
-  // recent kMaxTimingSamples (the soak found unbounded vectors growing the resident memory by ~4% an hour).
-  static constexpr size_t kMaxTimingSamples = 1 << 15;
-  static void record(std::vector<double>& samples, double v) {
-    if (samples.size() >= kMaxTimingSamples) samples.erase(samples.begin(), samples.begin() + kMaxTimingSamples / 2);
-    samples.push_back(v);
-  }
-  std::vector<double> latencies_ms_;
-  std::vector<double> frame_times_ms_, render_times_ms_, transfer_times_ms_;
+  // Timing samples for the p50/p99 report, per presented frame: fixed windows of the most recent (sample_window.h).
+  SampleWindow latencies_ms_, frame_times_ms_, render_times_ms_, transfer_times_ms_;
   double transfer_ms_ = 0;
   std::vector<std::uint8_t> screenshot_;
   int shot_w_ = 0, shot_h_ = 0;
@@ -407,16 +401,16 @@ void Kiosk::dump_state() const {
   j["display"] = display_ ? display_->describe() : "";
   j["backend"] = backend_;
   j["present"] = transfer_ ? transfer_->describe() : "";
-  auto stats = [](const std::vector<double>& v) {
-    return nlohmann::json{{"count", v.size()}, {"mean", mean_of(v)}, {"p50", percentile(v, 0.5)}, {"p99", percentile(v, 0.99)}};
+  auto stats = [](const SampleWindow& w) {
+    const std::vector<double> v = w.values();
+    return nlohmann::json{{"count", w.total()}, {"mean", mean_of(v)}, {"p50", percentile(v, 0.5)}, {"p99", percentile(v, 0.99)}};
   };
   // frame: present to present (the first frame has none); render: the backend's own timing; transfer:
   // the device frame into the texture (zero-copy) or readback + upload.
   j["timing_ms"] = {{"frame", stats(frame_times_ms_)}, {"render", stats(render_times_ms_)},
                     {"transfer", stats(transfer_times_ms_)}};
   j["image"] = {params_.camera.width, params_.camera.height};
-  j["latency_ms"] = {{"count", latencies_ms_.size()}, {"p50", percentile(latencies_ms_, 0.5)},
-                     {"p99", percentile(latencies_ms_, 0.99)}};
+  j["latency_ms"] = stats(latencies_ms_);
   j["snapshots"] = snapshot_count_;
   std::ofstream f(opt_.dump_state_path);
   if (!f) throw InputError(opt_.dump_state_path + ": cannot write the state dump");
@@ -625,13 +619,13 @@ int Kiosk::run() {
       display_->present();
       const std::int64_t presented = now_ns();
       if (oldest_unpresented_ns_) {
-        record(latencies_ms_, double(presented - oldest_unpresented_ns_) * 1e-6);
+        latencies_ms_.add(double(presented - oldest_unpresented_ns_) * 1e-6);
         oldest_unpresented_ns_ = 0;
       }
       frame_ms_ = last_frame_ns_ ? double(presented - last_frame_ns_) * 1e-6 : render_ms_;
-      if (last_frame_ns_) record(frame_times_ms_, frame_ms_);
-      record(render_times_ms_, render_ms_);
-      record(transfer_times_ms_, transfer_ms_);
+      if (last_frame_ns_) frame_times_ms_.add(frame_ms_);
+      render_times_ms_.add(render_ms_);
+      transfer_times_ms_.add(transfer_ms_);
       last_frame_ns_ = presented;
       ++frames_;
       if (!ready_sent) {
@@ -665,9 +659,10 @@ int Kiosk::run() {
   if (auto_exit && !g_quit) save_image(frame_image(), cfg_.snapshot_dir + "/focusdvr-headless.png", "converged frame");
   dump_state();
   if (transfer_) spdlog::info("present: {}; frame {:.2f} ms mean, render {:.2f} ms, transfer {:.2f} ms", transfer_->describe(),
-                              mean_of(frame_times_ms_), mean_of(render_times_ms_), mean_of(transfer_times_ms_));
+                              mean_of(frame_times_ms_.values()), mean_of(render_times_ms_.values()),
+                              mean_of(transfer_times_ms_.values()));
   spdlog::info("{} frames; control-to-present latency p50 {:.1f} ms, p99 {:.1f} ms over {} updates", frames_,
-               percentile(latencies_ms_, 0.5), percentile(latencies_ms_, 0.99), latencies_ms_.size());
+               percentile(latencies_ms_.values(), 0.5), percentile(latencies_ms_.values(), 0.99), latencies_ms_.total());
   return 0;
 }
 
