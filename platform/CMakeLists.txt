@@ -1,3 +1,4 @@
+add_subdirectory(os)
 add_subdirectory(image)
 add_subdirectory(io)
 if(FOCUSDVR_KIOSK AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/display/CMakeLists.txt)

@@ -22,7 +22,7 @@ add_library(focusdvr_io STATIC
   dicom_resample.cpp
   ${focusdvr_io_core})
 target_include_directories(focusdvr_io PUBLIC ${focusdvr_io_root})
-target_link_libraries(focusdvr_io PUBLIC focusdvr_headers PRIVATE OpenMP::OpenMP_CXX)
+target_link_libraries(focusdvr_io PUBLIC focusdvr_headers PRIVATE OpenMP::OpenMP_CXX focusdvr_os)
 if(TARGET focusdvr_kernels_common)
   target_link_libraries(focusdvr_io PUBLIC focusdvr_kernels_common)
 elseif(TARGET focusdvr_core)

@@ -2,6 +2,13 @@
 // check them (cheap, no pixel data), then gdcm::ImageReader decodes each slice of the chosen series.
 // Slice order and geometry come from ImagePositionPatient / ImageOrientationPatient only, never from file
 // names or InstanceNumber; the stack is then made an even grid by dicom_resample.
+//
+// GDCM runs in a child process (platform/os/isolated_child.h). Fuzzing showed that Debian's GDCM, built with
+// assert() on, aborts the whole program on some malformed files, and allocates whatever a corrupt element
+// length claims. So both GDCM passes happen in a forked child that streams back the tag values and the
+// decoded slices; everything else (series choice, checks, geometry, resampling) runs here on those values.
+// A file that kills the scan is skipped with a warning naming it and the scan goes on after it; a slice of the
+// chosen series that kills the decoder refuses the series (a missing slice would change the anatomy).
 #include "platform/error.h"
 #include "platform/io/loaders.h"
 
@@ -25,6 +32,7 @@
 
 #include "platform/io/dicom_resample.h"
 #include "platform/io/value_mapping.h"
+#include "platform/os/isolated_child.h"
 
 namespace fdvr {
 namespace {
@@ -39,6 +47,12 @@ const gdcm::Tag kOrientation(0x0020, 0x0037);
 const gdcm::Tag kSlope(0x0028, 0x1053);
 const gdcm::Tag kIntercept(0x0028, 0x1052);
 const gdcm::Tag kThickness(0x0018, 0x0050);
+// The tags the scan reads, in the order the child sends their values.
+const gdcm::Tag kScanTags[] = {kSeriesUid, kModality, kRows, kCols, kPixelSpacing, kPosition, kOrientation,
+                               kSlope, kIntercept, kThickness};
+constexpr std::size_t kScanTagCount = sizeof(kScanTags) / sizeof(kScanTags[0]);
+// A folder whose files crash GDCM this often is refused rather than restarting the scan once per file.
+constexpr int kMaxDecoderCrashes = 16;
 
 std::string trimmed(const char* s) {
   std::string t = s ? s : "";
@@ -79,18 +93,20 @@ struct SliceHeader {
   double slope = 1.0, intercept = 0.0, thickness = 0.0;
 };
 
-bool read_header(const gdcm::Scanner& sc, const std::string& f, SliceHeader& h) {
-  const char* file = f.c_str();
+// The scanned tag values of one file (kScanTags order; empty when absent).
+using TagValues = std::vector<std::string>;
+
+bool read_header(const std::string& f, const TagValues& v, SliceHeader& h) {
   h.file = f;
-  h.uid = trimmed(sc.GetValue(file, kSeriesUid));
-  h.modality = trimmed(sc.GetValue(file, kModality));
-  h.rows = std::atoi(trimmed(sc.GetValue(file, kRows)).c_str());
-  h.cols = std::atoi(trimmed(sc.GetValue(file, kCols)).c_str());
-  h.spacing = numbers(sc.GetValue(file, kPixelSpacing));
-  h.position = numbers(sc.GetValue(file, kPosition));
-  h.orientation = numbers(sc.GetValue(file, kOrientation));
-  auto slope = numbers(sc.GetValue(file, kSlope)), intercept = numbers(sc.GetValue(file, kIntercept));
-  auto thickness = numbers(sc.GetValue(file, kThickness));
+  h.uid = trimmed(v[0].c_str());
+  h.modality = trimmed(v[1].c_str());
+  h.rows = std::atoi(trimmed(v[2].c_str()).c_str());
+  h.cols = std::atoi(trimmed(v[3].c_str()).c_str());
+  h.spacing = numbers(v[4].c_str());
+  h.position = numbers(v[5].c_str());
+  h.orientation = numbers(v[6].c_str());
+  auto slope = numbers(v[7].c_str()), intercept = numbers(v[8].c_str());
+  auto thickness = numbers(v[9].c_str());
   if (!slope.empty()) h.slope = slope[0];
   if (!intercept.empty()) h.intercept = intercept[0];
   if (!thickness.empty()) h.thickness = thickness[0];
@@ -196,6 +212,111 @@ std::vector<std::string> regular_files(const std::string& folder) {
   return files;
 }
 
+// Message kinds between the GDCM child and the loader.
+constexpr char kBegin = 'B';     // index: the child starts on this file / slice
+constexpr char kTags = 'T';      // index, kScanTagCount strings: a DICOM file's tag values
+constexpr char kNotDicom = 'N';  // index: GDCM does not read it as DICOM
+constexpr char kUnreadable = 'U';  // index, reason: GDCM threw on it
+constexpr char kPixels = 'P';    // index, floats: a decoded slice, already mapped
+
+struct ScanResult {
+  std::vector<TagValues> tags;  // per file; empty = not a DICOM image file
+  std::vector<std::string> not_dicom;
+  std::vector<std::pair<std::string, std::string>> unreadable;  // file, why
+};
+
+// Scans `files` with GDCM in a child, one file at a time so that a file that kills GDCM is known: it is
+// recorded as unreadable and a new child goes on with the next file.
+ScanResult scan_isolated(const std::string& folder, const std::vector<std::string>& files, double timeout_s) {
+  ScanResult r;
+  r.tags.resize(files.size());
+  std::size_t start = 0;
+  int crashes = 0;
+  IsolationLimits limits;
+  limits.idle_timeout_s = timeout_s;
+  while (start < files.size()) {
+    std::size_t current = start;
+    auto work = [&](ChildChannel& out) {
+      for (std::size_t i = start; i < files.size(); ++i) {
+        out.send(kBegin, Bytes().put(std::uint64_t(i)).view());
+        try {
+          gdcm::Scanner scanner;
+          for (const gdcm::Tag& tag : kScanTags) scanner.AddTag(tag);
+          const char* file = files[i].c_str();
+          if (!scanner.Scan({files[i]}) || !scanner.IsKey(file)) {
+            out.send(kNotDicom, Bytes().put(std::uint64_t(i)).view());
+            continue;
+          }
+          Bytes b;
+          b.put(std::uint64_t(i));
+          for (const gdcm::Tag& tag : kScanTags) {
+            const char* v = scanner.GetValue(file, tag);
+            b.put_string(v ? v : "");
+          }
+          out.send(kTags, b.view());
+        } catch (const std::bad_alloc&) {
+          out.send(kUnreadable, Bytes().put(std::uint64_t(i)).put_string("GDCM ran out of memory reading it "
+                                                                          "(a corrupt element length?)").view());
+        } catch (const std::exception& e) {
+          out.send(kUnreadable, Bytes().put(std::uint64_t(i)).put_string(std::string("GDCM failed: ") + e.what()).view());
+        }
+      }
+    };
+    auto on_message = [&](char kind, std::string_view payload) {
+      BytesReader in(payload);
+      const auto i = std::size_t(in.get<std::uint64_t>());
+      if (i >= files.size()) throw std::runtime_error("DICOM scan: file index out of range");
+      if (kind == kBegin) current = i;
+      else if (kind == kNotDicom) r.not_dicom.push_back(files[i]);
+      else if (kind == kUnreadable) r.unreadable.push_back({files[i], in.get_string()});
+      else if (kind == kTags) {
+        TagValues v(kScanTagCount);
+        for (std::string& x : v) x = in.get_string();
+        r.tags[i] = std::move(v);
+      }
+    };
+    const ChildOutcome outcome = run_isolated(work, on_message, limits);
+    if (outcome.finished) break;
+    if (!outcome.error.empty()) throw InputError(folder + ": scanning the DICOM files failed: " + outcome.error);
+    r.unreadable.push_back({files[current], "GDCM " + outcome.death + " reading it"});
+    if (++crashes >= kMaxDecoderCrashes)
+      throw InputError(folder + ": GDCM crashed on " + std::to_string(crashes) + " of its files (the last: " +
+                       name_of(files[current]) + ", " + outcome.death + "); the folder is refused");
+    start = current + 1;
+  }
+  return r;
+}
+
+// Decodes the chosen slices with GDCM in a child and maps them to volume values.
+void decode_isolated(const std::string& folder, const std::vector<SliceHeader>& slices,
+                     const std::vector<ValueMapping>& mappings, DicomStack& stack, double timeout_s) {
+  std::size_t current = 0;
+  std::size_t largest = 0;
+  for (const SliceHeader& h : slices) largest = std::max(largest, std::size_t(h.cols) * std::size_t(h.rows));
+  IsolationLimits limits;
+  limits.idle_timeout_s = timeout_s;
+  limits.extra_address_space = (std::size_t(1) << 30) + 64 * largest;  // decoder buffers of a few slices
+  auto work = [&](ChildChannel& out) {
+    for (std::size_t k = 0; k < slices.size(); ++k) {
+      out.send(kBegin, Bytes().put(std::uint64_t(k)).view());
+      const std::vector<float> values = read_pixels(slices[k], mappings[k]);
+      out.send(kPixels, Bytes().put(std::uint64_t(k)).put_array(values.data(), values.size()).view());
+    }
+  };
+  auto on_message = [&](char kind, std::string_view payload) {
+    BytesReader in(payload);
+    const auto k = std::size_t(in.get<std::uint64_t>());
+    if (k >= slices.size()) throw std::runtime_error("DICOM decode: slice index out of range");
+    current = k;
+    if (kind == kPixels) stack.slices[k].values = in.get_array<float>();
+  };
+  const ChildOutcome outcome = run_isolated(work, on_message, limits);
+  if (outcome.finished) return;
+  if (!outcome.error.empty()) throw InputError(outcome.error);
+  throw InputError(folder + ": slice " + name_of(slices[current].file) + ": GDCM " + outcome.death +
+                   " while decoding its pixel data; the series is refused (a missing slice would change the anatomy)");
+}
+
 }  // namespace
 
 bool dicom_meta_header_complete(const std::string& file, std::string& why) {
@@ -237,18 +358,14 @@ Volume load_dicom_series(const std::string& folder, const LoadOptions& options) 
     throw InputError(folder + ": no readable DICOM file among its " + std::to_string(all_files.size()) +
                      " file(s) (" + join_names(broken) + ": incomplete file meta header)");
 
-  gdcm::Scanner scanner;
-  for (const auto& tag : {kSeriesUid, kModality, kRows, kCols, kPixelSpacing, kPosition, kOrientation, kSlope,
-                          kIntercept, kThickness})
-    scanner.AddTag(tag);
-  if (!scanner.Scan(files)) throw InputError(folder + ": GDCM could not scan the folder");
-
+  const ScanResult scanned = scan_isolated(folder, files, options.decoder_timeout_s);
+  for (const auto& [f, why] : scanned.unreadable) spdlog::warn("{}: ignoring {}: {}", folder, name_of(f), why);
   std::map<std::string, std::vector<SliceHeader>> series;
-  std::vector<std::string> not_dicom, not_slices;
-  for (const auto& f : files) {
+  std::vector<std::string> not_dicom = scanned.not_dicom, not_slices;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (scanned.tags[i].empty()) continue;
     SliceHeader h;
-    if (!scanner.IsKey(f.c_str())) not_dicom.push_back(f);
-    else if (!read_header(scanner, f, h)) not_slices.push_back(f);
+    if (!read_header(files[i], scanned.tags[i], h)) not_slices.push_back(files[i]);
     else series[h.uid].push_back(std::move(h));
   }
   if (!not_dicom.empty())
@@ -258,7 +375,10 @@ Volume load_dicom_series(const std::string& folder, const LoadOptions& options) 
                  "PixelSpacing, ImagePositionPatient, ImageOrientationPatient): {}",
                  folder, not_slices.size(), join_names(not_slices));
   if (series.empty())
-    throw InputError(folder + ": no DICOM image slices among its " + std::to_string(files.size()) + " file(s)");
+    throw InputError(folder + ": no DICOM image slices among its " + std::to_string(files.size()) + " file(s)" +
+                     (scanned.unreadable.empty() ? std::string()
+                                                 : " (" + std::to_string(scanned.unreadable.size()) +
+                                                       " unreadable: " + scanned.unreadable.front().second + ")"));
 
   auto list_series = [&] {
     std::string s;
@@ -308,15 +428,16 @@ Volume load_dicom_series(const std::string& folder, const LoadOptions& options) 
 
   const bool is_ct = first.modality.empty() || first.modality == "CT";
   std::string units;
+  std::vector<ValueMapping> mappings;
   for (const SliceHeader& h : slices) {
-    ValueMapping m = resolve_mapping(options, h.slope, h.intercept, is_ct, folder);
-    units = m.units;
+    mappings.push_back(resolve_mapping(options, h.slope, h.intercept, is_ct, folder));
+    units = mappings.back().units;
     DicomSlice s;
     s.file = name_of(h.file);
     s.position = {h.position[0], h.position[1], h.position[2]};
-    s.values = read_pixels(h, m);
     stack.slices.push_back(std::move(s));
   }
+  decode_isolated(folder, slices, mappings, stack, options.decoder_timeout_s);
   Volume v = stack_to_volume(stack, options.max_bytes);
   v.units = units;
   sanitize_and_report(v);

@@ -21,6 +21,9 @@ struct LoadOptions {
   double raw_intercept = 0.0;
   std::string units = "raw";
   std::size_t max_bytes = std::size_t(8) << 30;  // refuse volumes whose float copy would exceed this
+  // DICOM: GDCM reads the files in a child process (see dicom_series.cpp); a file it takes longer than this
+  // to scan or decode counts as one that crashed it.
+  double decoder_timeout_s = 30;
 };
 
 // Loads a .nii / .nii.gz file or a folder of DICOM slices.

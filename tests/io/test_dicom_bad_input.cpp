@@ -101,6 +101,26 @@ TEST(DicomBadInput, DuplicateSlice) {
   EXPECT_THAT(msg, HasSubstr("05"));
 }
 
+// A file that makes GDCM abort (an assert in FileMetaInformation::ReadCompat, found by fuzzing; the input is
+// tests/fuzz/regressions/dicom_series/gdcm-assert-readcompat.bin, whose first 16 bytes are the harness's control
+// block) among the slices: the loader survives, skips that one file and loads the series as without it.
+TEST(DicomBadInput, AFileThatAbortsGdcmIsSkippedAndTheSeriesLoads) {
+  SKIP_WITHOUT_SERIES();
+  test::TempDir tmp;
+  test::copy_series(tmp.path().string(), plain_names());
+  std::ifstream in(std::string(FOCUSDVR_SOURCE_DIR) + "/tests/fuzz/regressions/dicom_series/gdcm-assert-readcompat.bin",
+                   std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 16u);
+  std::ofstream(tmp.file("14b.dcm"), std::ios::binary) << bytes.substr(16);
+  const Volume with = load_volume(tmp.path().string());
+  const Volume without = load_volume(test::dicom_series_dir());
+  EXPECT_EQ(with.dims.x, without.dims.x);
+  EXPECT_EQ(with.dims.y, without.dims.y);
+  EXPECT_EQ(with.dims.z, without.dims.z);
+  EXPECT_TRUE(with.voxels == without.voxels);
+}
+
 TEST(DicomBadInput, SizeLimit) {
   SKIP_WITHOUT_SERIES();
   LoadOptions o;
