@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "platform/error.h"
+#include "platform/os/atomic_file.h"
 
 namespace fdvr {
 
@@ -21,16 +22,7 @@ void write_state_atomic(const std::string& path, const SavedState& state) {
   root.insert_or_assign("controls", std::move(controls));
   std::ostringstream text;
   text << "# focusdvr kiosk state: the last view and lens (written by the kiosk; safe to delete)\n" << root << "\n";
-  const std::string s = text.str(), tmp = path + ".tmp";
-  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw InputError(path + ": cannot write the state file");
-  bool ok = ::write(fd, s.data(), s.size()) == ssize_t(s.size());
-  ok = ::fsync(fd) == 0 && ok;
-  ::close(fd);
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError(path + ": writing the state file failed (disk full?)");
-  }
+  write_file_atomic(path, text.str(), "the state file");
 }
 
 std::optional<SavedState> read_state(const std::string& path) {

@@ -22,7 +22,7 @@ add_library(focusdvr_study STATIC
   report.cpp
   simulated_reader.cpp)
 target_include_directories(focusdvr_study PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(focusdvr_study PUBLIC focusdvr_headers SQLite::SQLite3 Boost::headers tomlplusplus::tomlplusplus)
+target_link_libraries(focusdvr_study PUBLIC focusdvr_headers focusdvr_os SQLite::SQLite3 Boost::headers tomlplusplus::tomlplusplus)
 
 add_executable(focusdvr-study-analyze analyze_main.cpp)
 target_link_libraries(focusdvr-study-analyze PRIVATE focusdvr_study)

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "platform/error.h"
+#include "platform/os/atomic_file.h"
 
 namespace fdvr::study {
 namespace {
@@ -29,11 +30,7 @@ void make_dir(const std::string& dir) {
     throw InputError(dir + ": cannot create the output folder: " + std::strerror(errno));
 }
 
-void write_file(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  if (!out.flush()) throw InputError(path + ": cannot write");
-}
+void write_file(const std::string& path, const std::string& text) { write_file_atomic(path, text, "the report"); }
 
 std::string shell_quote(const std::string& s) {
   std::string out = "'";

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "platform/error.h"
+#include "platform/os/atomic_file.h"
 
 namespace fdvr::study {
 namespace {
@@ -427,9 +428,7 @@ std::vector<EventRow> StudyDb::events(const std::string& study) const {
 
 void StudyDb::export_csv(const std::string& dir) const {
   const std::string trials_path = dir + "/trials.csv", events_path = dir + "/events.csv";
-  std::ofstream tcsv(trials_path), ecsv(events_path);
-  if (!tcsv) throw InputError(trials_path + ": cannot write");
-  if (!ecsv) throw InputError(events_path + ": cannot write");
+  std::ostringstream tcsv, ecsv;  // built whole, then each file replaced atomically (platform/os/atomic_file.h)
   for (std::size_t i = 0; i < std::size(kTrialColumns); ++i) tcsv << (i ? "," : "") << kTrialColumns[i];
   tcsv << "\n";
   Stmt studies(db_, "SELECT DISTINCT study FROM sessions ORDER BY study");
@@ -464,7 +463,8 @@ void StudyDb::export_csv(const std::string& dir) const {
          << ',' << csv_num(e.value) << ',' << csv_num(u) << ',' << csv_num(v) << ',' << csv_num(x) << ','
          << csv_num(y) << ',' << csv_num(z) << "\n";
   }
-  if (!tcsv.flush() || !ecsv.flush()) throw InputError(dir + ": writing the CSV export failed");
+  write_file_atomic(trials_path, tcsv.str(), "the trials export");
+  write_file_atomic(events_path, ecsv.str(), "the events export");
 }
 
 std::string default_database_path(const std::string& study_path) {

@@ -14,6 +14,7 @@
 #include <toml++/toml.h>
 
 #include "platform/error.h"
+#include "platform/os/atomic_file.h"
 
 namespace fdvr::study {
 namespace {
@@ -279,27 +280,8 @@ std::string to_toml(const Study& s) {
 void save_study_atomic(const Study& study, const std::string& path) {
   const std::string text = to_toml(study);
   parse_study(text, path + " (as written)");  // never write a file we could not read back
-  const std::string tmp = path + ".tmp";
-  // Written, flushed to disk, then renamed: readers of `path` see the old file or the new one, never half.
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw InputError(tmp + ": cannot write the study file: " + std::strerror(errno));
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      ::close(fd);
-      std::remove(tmp.c_str());
-      throw InputError(tmp + ": writing the study file failed: " + std::strerror(errno));
-    }
-    done += std::size_t(n);
-  }
-  const bool synced = ::fsync(fd) == 0;
-  ::close(fd);
-  if (!synced || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError(path + ": cannot replace the study file: " + std::strerror(errno));
-  }
+  // Written, flushed to disk, renamed, folder flushed: readers of `path` see the old file or the new one, never half.
+  write_file_atomic(path, text, "the study file");
 }
 
 double screen_distance(const ScreenPoint& a, const ScreenPoint& b, double aspect) {

@@ -1,5 +1,5 @@
 # test_io: volume loading (NIfTI, DICOM), resampling of tilted/unevenly spaced stacks, export, JSON.
-set(io_tests test_io_util.cpp test_dicom_resample.cpp test_volume_json.cpp test_format_support.cpp test_isolated_child.cpp)
+set(io_tests test_io_util.cpp test_dicom_resample.cpp test_volume_json.cpp test_format_support.cpp test_isolated_child.cpp test_atomic_file.cpp)
 if(FOCUSDVR_NIFTI)
   list(APPEND io_tests test_nifti_loader.cpp test_nifti_bad_input.cpp test_nifti_export.cpp)
 endif()

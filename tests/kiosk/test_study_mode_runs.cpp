@@ -151,8 +151,9 @@ TEST(StudyKiosk, ScriptedSessionProducesTheExpectedRecords) {
     Volume v = load_scene_volume(s);
     StudyPick want = pick_patient_point(build_render_params(s, v), v, build_transfer_table(s, v), 0.5, 0.5);
     ASSERT_EQ(want.patient_mm.has_value(), yes.click->patient_mm.has_value());
-    if (want.patient_mm)
+    if (want.patient_mm) {
       for (int a = 0; a < 3; ++a) EXPECT_NEAR((*yes.click->patient_mm)[a], (*want.patient_mm)[a], 0.5) << a;
+    }
   }
 
   const auto& ch = t["changed"];
