@@ -110,17 +110,27 @@ Affine nifti_affine_lps(const nifti_image& nim, const std::string& path) {
 }
 
 
+// Deflate cannot expand data by more than about 1032:1 (zlib's documented bound for a stream of zeros), so a
+// gzip file of S bytes holds at most this many bytes; a header promising more is corrupt, whatever it says.
+unsigned long long gzip_capacity(unsigned long long compressed_bytes) { return 1032ULL * compressed_bytes + 65536; }
+
 // Reads the first volume's bytes with znzlib. Not nifti_image_load: that silently turns NaN/Inf floats
 // into 0 (hiding them from sanitize_voxels' count) and zero-fills a short gzip stream.
-std::vector<char> read_first_volume(const nifti_image& nim, const std::string& data_file) {
+// A gzip stream's length is known only once it is read, so its buffer grows with the data actually read (in
+// steps of 64 MiB, at most to what the header promises): a corrupt header in a small file cannot make the
+// loader allocate gigabytes. An uncompressed file's length has been checked against the header already.
+std::vector<char> read_first_volume(const nifti_image& nim, const std::string& data_file, bool gzip) {
   const std::size_t bytes = static_cast<std::size_t>(nim.nx) * nim.ny * nim.nz * nim.nbyper;
-  std::vector<char> data(bytes);
+  constexpr std::size_t kStep = std::size_t(64) << 20;
+  std::vector<char> data(gzip ? std::min(bytes, kStep) : bytes);
   znzFile fp = znzopen(data_file.c_str(), "rb", nifti_is_gzfile(data_file.c_str()));
   if (znz_isnull(fp)) throw InputError(data_file + ": cannot open the voxel data");
   std::size_t got = 0;
   if (znzseek(fp, nim.iname_offset, SEEK_SET) >= 0) {  // fseek gives 0, gzseek the new offset
-    while (got < bytes) {  // gzip reads are limited to what fits an int: read in chunks
-      std::size_t chunk = std::min<std::size_t>(bytes - got, std::size_t(1) << 30);
+    while (got < bytes) {
+      if (got == data.size()) data.resize(std::min(bytes, std::max(data.size() * 2, data.size() + kStep)));
+      // gzip reads are limited to what fits an int: read in chunks
+      std::size_t chunk = std::min<std::size_t>(data.size() - got, std::size_t(1) << 30);
       std::size_t n = znzread(data.data() + got, 1, chunk, fp);
       if (n == 0 || n == static_cast<std::size_t>(-1)) break;
       got += n;
@@ -150,17 +160,22 @@ Volume load_nifti(const std::string& path, const LoadOptions& options) {
   std::unique_ptr<nifti_image, ImageFree> nim(nifti_image_read(path.c_str(), 0));
   if (!nim) throw InputError(path + ": niftilib refused the header (see its message above)");
 
-  // Uncompressed data: compare the file's length with what the header promises, for a clear message.
+  // Compare the file's length with what the header promises, for a clear message: exactly for uncompressed
+  // data, through deflate's largest expansion for gzip.
   std::string data_file = nim->iname ? nim->iname : path;
-  if (!is_gzip_name(data_file)) {
-    auto size = std::filesystem::file_size(data_file, ec);
-    unsigned long long need = static_cast<unsigned long long>(nim->iname_offset) + data_bytes;
-    if (ec || size < need)
-      throw InputError(data_file + ": truncated: the header needs " + std::to_string(need) +
-                       " bytes (voxel data from offset " + std::to_string(nim->iname_offset) + "), the file has " +
-                       std::to_string(ec ? 0ULL : static_cast<unsigned long long>(size)));
-  }
-  std::vector<char> data = read_first_volume(*nim, data_file);
+  const bool gzip = is_gzip_name(data_file);
+  const auto size = static_cast<unsigned long long>(std::filesystem::file_size(data_file, ec));
+  const unsigned long long need = static_cast<unsigned long long>(nim->iname_offset) + data_bytes;
+  if (ec)
+    throw InputError(data_file + ": cannot read the voxel data file (" + ec.message() + ")");
+  if (!gzip && size < need)
+    throw InputError(data_file + ": truncated: the header needs " + std::to_string(need) +
+                     " bytes (voxel data from offset " + std::to_string(nim->iname_offset) + "), the file has " +
+                     std::to_string(size));
+  if (gzip && gzip_capacity(size) < need)
+    throw InputError(data_file + ": truncated or corrupt: the header promises " + std::to_string(need) +
+                     " bytes, more than a " + std::to_string(size) + "-byte gzip file can hold");
+  std::vector<char> data = read_first_volume(*nim, data_file, gzip);
 
   Volume v;
   v.source = path;

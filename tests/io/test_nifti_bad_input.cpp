@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <zlib.h>
+
 #include "platform/io/volume_io.h"
 #include "test_io_util.h"
 #include "test_nifti_util.h"
@@ -62,6 +64,26 @@ TEST(NiftiBadInput, TruncatedNiiGz) {
   std::string msg = input_error_message([&] { load_volume(path); });
   EXPECT_THAT(msg, HasSubstr(path));
   EXPECT_THAT(msg, HasSubstr("truncated or corrupt"));
+}
+
+// A small .nii.gz whose header promises a large grid: refused from the file's size before anything is read
+// or allocated (deflate expands at most ~1032:1), with the sizes in the message.
+TEST(NiftiBadInput, GzipTooSmallForItsHeaderIsRefusedBeforeAllocating) {
+  TempDir tmp;
+  const std::string path = tmp.file("promise.nii.gz");
+  auto h = test::make_header(1024, 1024, 512, NIFTI_TYPE_INT16, 16);  // 1 GiB of voxels, 2 GiB as float
+  gzFile gz = gzopen(path.c_str(), "wb");
+  ASSERT_NE(gz, nullptr);
+  gzwrite(gz, &h, sizeof h);
+  const char extension[4] = {0, 0, 0, 0};
+  gzwrite(gz, extension, 4);
+  std::vector<std::int16_t> some(4096, 7);
+  gzwrite(gz, some.data(), unsigned(some.size() * 2));
+  gzclose(gz);
+  std::string msg = input_error_message([&] { load_volume(path); });
+  EXPECT_THAT(msg, HasSubstr(path));
+  EXPECT_THAT(msg, HasSubstr(std::to_string(352ULL + 1024ULL * 1024 * 512 * 2)));
+  EXPECT_THAT(msg, HasSubstr("gzip file can hold"));
 }
 
 TEST(NiftiBadInput, HeaderOnlyTooShort) {
