@@ -27,6 +27,7 @@
 #include "platform/display/gl_presenter.h"
 #include "platform/error.h"
 #include "platform/image/image_io.h"
+#include "platform/os/atomic_file.h"
 #include "platform_report.h"
 #include "sample_window.h"
 #include "script.h"
@@ -47,7 +48,7 @@ namespace fdvr {
 
 namespace {
 
-std::atomic<bool> g_quit{false}, g_reload{false};
+std::atomic<bool> g_quit{false}, g_reload{false}, g_dump{false};
 
 std::int64_t now_ns() {
   timespec ts;
@@ -412,13 +413,12 @@ void Kiosk::dump_state() const {
   j["image"] = {params_.camera.width, params_.camera.height};
   j["latency_ms"] = stats(latencies_ms_);
   j["snapshots"] = snapshot_count_;
-  std::ofstream f(opt_.dump_state_path);
-  if (!f) throw InputError(opt_.dump_state_path + ": cannot write the state dump");
-  f << j.dump(2) << "\n";
+  write_file_atomic(opt_.dump_state_path, j.dump(2) + "\n", "the state dump");  // a reader never sees half
 }
 
 int Kiosk::run() {
   std::signal(SIGHUP, [](int) { g_reload = true; });
+  std::signal(SIGUSR1, [](int) { g_dump = true; });  // write --dump-state now (operations, the soak's samples)
   std::signal(SIGTERM, [](int) { g_quit = true; });
   std::signal(SIGINT, [](int) { g_quit = true; });
 
@@ -525,6 +525,13 @@ int Kiosk::run() {
   while (!g_quit) {
     std::int64_t now = now_ns();
     if (g_reload.exchange(false)) reload_config();
+    if (g_dump.exchange(false)) {
+      try {
+        dump_state();
+      } catch (const InputError& e) {
+        spdlog::error("SIGUSR1: {}", e.what());
+      }
+    }
     // 1. Controls from every source, in one stream.
     for (const UiEvent& u : display_->poll_events()) {
 #if FOCUSDVR_HAVE_STUDY

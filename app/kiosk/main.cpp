@@ -28,7 +28,7 @@ int run(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "zero-copy", "upload"}));
   app.add_option("--script", o.script_path, "timed control events to play (format: app/kiosk/script.h)");
   app.add_option("--replay", o.replay_paths, "input-hub capture to replay through the bindings (repeatable)");
-  app.add_option("--dump-state", o.dump_state_path, "write the final control state and timings as JSON");
+  app.add_option("--dump-state", o.dump_state_path, "write the control state and timings as JSON at exit and on SIGUSR1");
   app.add_option("--frames-out,--save-frames", o.frames_out_dir, "save every presented frame (rendered image, no HUD) here");
   app.add_option("--max-frames,--frames", o.max_frames, "stop after this many presented frames")->check(CLI::Range(1L, 1L << 40));
   app.add_option("--state-file", state_file, "last view and lens (overrides state.file)");

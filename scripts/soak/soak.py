@@ -3,11 +3,14 @@
 time with random control events every ~200 ms (time-compressed use), preset, FBCC, edge and blur changes, focus
 sweeps, progressive refinement between bursts, volume changes (the config's scene is switched and the kiosk
 reloaded with SIGHUP every 5 minutes) and a replayed ShuttleXpress capture that unplugs and replugs CYCLES times.
-Every 10 s it samples the kiosk's resident memory and open file descriptors; at the end it writes a markdown report.
+Every 10 s it samples the kiosk's resident memory, open file descriptors and (CUDA backend) GPU memory; every 60 s
+it asks the kiosk for its state dump (SIGUSR1) to follow frames presented and render times. At the end it writes a
+markdown report and exits 0 only when the kiosk exited cleanly and memory stayed flat.
 
     scripts/soak/soak.py [--duration 3700] [--cycles 1000] [--out results/soak-DATE.md] [--kiosk build/app/kiosk/focusdvr]
+                         [--backend cpu|cuda] [--size 160x120] [--threads 1] [--warmup 300] [--reload-every 300]
 
-The kiosk runs with one OpenMP thread at low priority so the machine stays usable."""
+The CPU kiosk runs with one OpenMP thread at low priority so the machine stays usable."""
 import argparse
 import datetime
 import json
@@ -71,6 +74,27 @@ def make_script(path, duration, rng):
     return len(lines)
 
 
+def gpu_memory_mib(pid):
+    """The GPU memory nvidia-smi accounts to the process, or None (no nvidia-smi, or not a GPU process yet)."""
+    try:
+        out = subprocess.run(["nvidia-smi", "--query-compute-apps=pid,used_memory", "--format=csv,noheader,nounits"],
+                             capture_output=True, text=True, timeout=20).stdout
+    except (OSError, subprocess.SubprocessError):
+        return None
+    for line in out.splitlines():
+        parts = [p.strip() for p in line.split(",")]
+        if len(parts) == 2 and parts[0] == str(pid):
+            return int(parts[1])
+    return None
+
+
+def read_dump(path):
+    try:
+        return json.load(open(path))
+    except (OSError, ValueError):
+        return None
+
+
 def sample(pid):
     with open("/proc/%d/status" % pid) as f:
         rss = next(int(l.split()[1]) for l in f if l.startswith("VmRSS:"))
@@ -84,6 +108,11 @@ def main():
     ap.add_argument("--kiosk", default=os.path.join(ROOT, "build/app/kiosk/focusdvr"))
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "soak-%s.md" % datetime.date.today().isoformat()))
     ap.add_argument("--seed", type=int, default=7)
+    ap.add_argument("--backend", default="cpu", choices=["cpu", "cuda"])
+    ap.add_argument("--size", default="160x120")
+    ap.add_argument("--threads", type=int, default=1, help="OpenMP threads of the CPU backend")
+    ap.add_argument("--warmup", type=float, default=300.0, help="seconds before memory growth is counted")
+    ap.add_argument("--reload-every", type=float, default=300.0, help="seconds between volume changes")
     a = ap.parse_args()
     rng = random.Random(a.seed)
     work = tempfile.mkdtemp(prefix="focusdvr-soak-")
@@ -100,30 +129,38 @@ def main():
     make_capture(capture, a.cycles, a.duration - 60)
     script = os.path.join(work, "soak.script")
     events = make_script(script, a.duration, rng)
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    cmd = ["nice", "-n", "10", a.kiosk, "--config", config, "--display", "headless", "--size", "160x120", "--backend",
-           "cpu", "--script", script, "--replay", capture, "--dump-state", os.path.join(work, "dump.json"),
+    env = dict(os.environ, OMP_NUM_THREADS=str(a.threads))
+    dump_path = os.path.join(work, "dump.json")
+    cmd = ["nice", "-n", "10", a.kiosk, "--config", config, "--display", "headless", "--size", a.size, "--backend",
+           a.backend, "--script", script, "--replay", capture, "--dump-state", dump_path,
            "--state-file", os.path.join(work, "state.toml"), "--snapshot-dir", work]
     log = open(os.path.join(work, "kiosk.log"), "w")
     proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env)
     pid = proc.pid
     try:  # nice execs the kiosk, so the pid is the kiosk's
         start = time.time()
-        samples, reloads, scene = [], 0, "a.toml"
-        next_reload = start + 300
+        samples, dumps, reloads, scene = [], [], 0, "a.toml"
+        next_reload, next_dump = start + a.reload_every, start + 60
         while proc.poll() is None:
             now = time.time()
             try:
                 rss, fds = sample(pid)
-                samples.append((now - start, rss, fds))
+                gpu = gpu_memory_mib(pid) if a.backend == "cuda" else None
+                samples.append((now - start, rss, fds, gpu))
             except (OSError, StopIteration):
                 pass
+            d = read_dump(dump_path)
+            if d and (not dumps or d.get("frames") != dumps[-1][1].get("frames")):
+                dumps.append((now - start, d))
+            if now >= next_dump:
+                os.kill(pid, signal.SIGUSR1)
+                next_dump += 60
             if now >= next_reload:
                 scene = "b.toml" if scene == "a.toml" else "a.toml"
                 write_config(scene)
                 os.kill(pid, signal.SIGHUP)
                 reloads += 1
-                next_reload += 300
+                next_reload += a.reload_every
             if now - start > a.duration + 600:
                 proc.send_signal(signal.SIGTERM)
                 break
@@ -133,37 +170,46 @@ def main():
         if proc.poll() is None:
             proc.kill()
     elapsed = time.time() - start
-    dump = {}
-    try:
-        dump = json.load(open(os.path.join(work, "dump.json")))
-    except (OSError, ValueError):
-        pass
-    warm = [s for s in samples if s[0] >= 300] or samples
+    dump = read_dump(dump_path) or {}
+    warm = [s for s in samples if s[0] >= a.warmup] or samples
     rss0, rss1 = warm[0][1], warm[-1][1]
     growth = 100.0 * (rss1 - rss0) / rss0 if rss0 else 0.0
     peak = max(s[1] for s in samples) if samples else 0
     fds = [s[2] for s in samples]
-    log_text = open(os.path.join(work, "kiosk.log")).read()
-    connects = log_text.count("connected") if "connected" in log_text else None
+    gpus = [s[3] for s in warm if s[3] is not None]
     with open(a.out, "w") as f:
         f.write("# Kiosk soak, %s\n\n" % datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"))
-        f.write("Command: `scripts/soak/soak.py --duration %g --cycles %d` (headless kiosk, CPU backend, 1 OpenMP "
-                "thread at nice 10, 160x120, on the 2-core development machine shared with builds).\n\n" % (a.duration, a.cycles))
+        f.write("Command: `scripts/soak/soak.py %s` (headless kiosk, %s backend, %s, %s OpenMP thread(s) at nice 10).\n\n" % (
+            " ".join(sys.argv[1:]), a.backend.upper(), a.size, a.threads))
         f.write("| measure | value |\n|---|---|\n")
         f.write("| wall time | %.0f s |\n| exit code | %s |\n| scripted control events | %d |\n" % (elapsed, rc, events))
         f.write("| unplug/replug cycles in the replayed capture | %d |\n| volume changes (config switch + SIGHUP) | %d |\n" % (a.cycles, reloads))
-        f.write("| resident memory after 5 min warm-up / at the end / peak | %d / %d / %d KiB |\n" % (rss0, rss1, peak))
+        f.write("| resident memory after %.0f s warm-up / at the end / peak | %d / %d / %d KiB |\n" % (a.warmup, rss0, rss1, peak))
         f.write("| resident memory growth after warm-up | %.2f %% (target < 1 %%) |\n" % growth)
         f.write("| open file descriptors min / max | %s / %s |\n" % (min(fds) if fds else "-", max(fds) if fds else "-"))
+        if gpus:
+            f.write("| GPU memory of the process after warm-up min / max (nvidia-smi) | %d / %d MiB |\n" % (min(gpus), max(gpus)))
         f.write("| frames presented | %s |\n" % dump.get("frames", "-"))
         lat = dump.get("latency_ms", {})
-        f.write("| control-to-present latency p50 / p99 | %s / %s ms over %s updates |\n" % (lat.get("p50", "-"), lat.get("p99", "-"), lat.get("count", "-")))
-        for k in ("frame_ms", "render_ms", "transfer_ms"):
-            if k in dump:
-                f.write("| %s | %s |\n" % (k, json.dumps(dump[k])))
-        f.write("\nResident memory and descriptors, every 10 s (t s, RSS KiB, fds), first and last 5 samples:\n\n```\n")
+        f.write("| control-to-present latency p50 / p99 (last %s of %s updates) | %.1f / %.1f ms |\n" % (
+            min(lat.get("count", 0), 16384), lat.get("count", "-"), lat.get("p50", 0), lat.get("p99", 0)))
+        if dumps:
+            f.write("\nFrame rate and render time over the run (from the kiosk's state dump, SIGUSR1 every 60 s; render "
+                    "p50 is over its last 16384 frames), one row per ~10 min:\n\n")
+            f.write("| t s | frames | frames/s since last row | render p50 ms | frame p50 ms |\n|---|---|---|---|---|\n")
+            last = None
+            for t, d in dumps:
+                if last is not None and t - last[0] < 570 and (t, d) != dumps[-1]:
+                    continue
+                fps = (d["frames"] - last[1]["frames"]) / (t - last[0]) if last else d["frames"] / t
+                tm = d.get("timing_ms", {})
+                f.write("| %.0f | %d | %.1f | %.2f | %.2f |\n" % (t, d["frames"], fps, tm.get("render", {}).get("p50", 0),
+                                                                tm.get("frame", {}).get("p50", 0)))
+                last = (t, d)
+        f.write("\nResident memory, descriptors and GPU memory every 10 s (t s, RSS KiB, fds, GPU MiB), first and last 5 "
+                "samples:\n\n```\n")
         for s in samples[:5] + [None] + samples[-5:]:
-            f.write("...\n" if s is None else "%7.0f %8d %4d\n" % s)
+            f.write("...\n" if s is None else "%7.0f %8d %4d %s\n" % (s[0], s[1], s[2], "-" if s[3] is None else s[3]))
         f.write("```\n")
     print(open(a.out).read())
     sys.exit(0 if rc == 0 and growth < 1.0 else 1)
