@@ -24,7 +24,7 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-SCENE_A = """[volume]\nsource = "phantom:ct-angiography"\nphantom_size = 64\n[tf]\npreset = "ct-angiography"\n"""
+SCENE_A = """[volume]\nsource = "phantom:ct-angiography"\nphantom_size = %d\n[tf]\npreset = "ct-angiography"\n"""
 SCENE_B = """[volume]\nsource = "phantom:sphere"\nphantom_size = 48\n[tf]\nunits = "raw"\n[[tf.material]]
 name = "ball"\ncolor = [0.9, 0.8, 0.6]\nopacity = [[0.2, 0.0], [1.0, 0.1]]\nblur = 4\n"""
 
@@ -75,17 +75,20 @@ def make_script(path, duration, rng):
 
 
 def gpu_memory_mib(pid):
-    """The GPU memory nvidia-smi accounts to the process, or None (no nvidia-smi, or not a GPU process yet)."""
-    try:
-        out = subprocess.run(["nvidia-smi", "--query-compute-apps=pid,used_memory", "--format=csv,noheader,nounits"],
-                             capture_output=True, text=True, timeout=20).stdout
-    except (OSError, subprocess.SubprocessError):
-        return None
-    for line in out.splitlines():
+    """The GPU memory nvidia-smi accounts to the process; where it lists no processes (a container's own pid
+    namespace), the memory used on the first GPU, which the kiosk alone uses during a soak. None without nvidia-smi."""
+    def query(args):
+        try:
+            return subprocess.run(["nvidia-smi"] + args + ["--format=csv,noheader,nounits"], capture_output=True,
+                                  text=True, timeout=20).stdout
+        except (OSError, subprocess.SubprocessError):
+            return ""
+    for line in query(["--query-compute-apps=pid,used_memory"]).splitlines():
         parts = [p.strip() for p in line.split(",")]
         if len(parts) == 2 and parts[0] == str(pid):
             return int(parts[1])
-    return None
+    used = query(["--query-gpu=memory.used"]).split()
+    return int(used[0]) if used and used[0].isdigit() else None
 
 
 def read_dump(path):
@@ -113,27 +116,29 @@ def main():
     ap.add_argument("--threads", type=int, default=1, help="OpenMP threads of the CPU backend")
     ap.add_argument("--warmup", type=float, default=300.0, help="seconds before memory growth is counted")
     ap.add_argument("--reload-every", type=float, default=300.0, help="seconds between volume changes")
+    ap.add_argument("--phantom-size", type=int, default=64, help="voxels per side of the CT-angiography phantom")
     a = ap.parse_args()
     rng = random.Random(a.seed)
     work = tempfile.mkdtemp(prefix="focusdvr-soak-")
-    for name, text in (("a.toml", SCENE_A), ("b.toml", SCENE_B)):
+    for name, text in (("a.toml", SCENE_A % a.phantom_size), ("b.toml", SCENE_B)):
         open(os.path.join(work, name), "w").write(text)
     config = os.path.join(work, "kiosk.toml")
 
-    def write_config(scene):
-        open(config, "w").write('[scene]\npath = "%s"\nbindings = "%s"\n' % (
-            os.path.join(work, scene), os.path.join(ROOT, "config/bindings/shuttle.toml")))
+    def write_config(scene):  # without unplug cycles no bindings: a build without the input hub can soak too
+        bindings = 'bindings = "%s"\n' % os.path.join(ROOT, "config/bindings/shuttle.toml") if a.cycles else ""
+        open(config, "w").write('[scene]\npath = "%s"\n%s' % (os.path.join(work, scene), bindings))
 
     write_config("a.toml")
     capture = os.path.join(work, "soak.hid")
-    make_capture(capture, a.cycles, a.duration - 60)
+    if a.cycles:
+        make_capture(capture, a.cycles, a.duration - 60)
     script = os.path.join(work, "soak.script")
     events = make_script(script, a.duration, rng)
     env = dict(os.environ, OMP_NUM_THREADS=str(a.threads))
     dump_path = os.path.join(work, "dump.json")
     cmd = ["nice", "-n", "10", a.kiosk, "--config", config, "--display", "headless", "--size", a.size, "--backend",
-           a.backend, "--script", script, "--replay", capture, "--dump-state", dump_path,
-           "--state-file", os.path.join(work, "state.toml"), "--snapshot-dir", work]
+           a.backend, "--script", script, "--dump-state", dump_path,
+           "--state-file", os.path.join(work, "state.toml"), "--snapshot-dir", work] + (["--replay", capture] if a.cycles else [])
     log = open(os.path.join(work, "kiosk.log"), "w")
     proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env)
     pid = proc.pid
@@ -179,8 +184,15 @@ def main():
     gpus = [s[3] for s in warm if s[3] is not None]
     with open(a.out, "w") as f:
         f.write("# Kiosk soak, %s\n\n" % datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"))
+        shown, argv = [], sys.argv[1:]  # without --kiosk/--out: no machine paths in a committed report
+        while argv:
+            x = argv.pop(0)
+            if x in ("--kiosk", "--out"):
+                argv = argv[1:]
+            elif not x.startswith(("--kiosk=", "--out=")):
+                shown.append(x)
         f.write("Command: `scripts/soak/soak.py %s` (headless kiosk, %s backend, %s, %s OpenMP thread(s) at nice 10).\n\n" % (
-            " ".join(sys.argv[1:]), a.backend.upper(), a.size, a.threads))
+            " ".join(shown), a.backend.upper(), a.size, a.threads))
         f.write("| measure | value |\n|---|---|\n")
         f.write("| wall time | %.0f s |\n| exit code | %s |\n| scripted control events | %d |\n" % (elapsed, rc, events))
         f.write("| unplug/replug cycles in the replayed capture | %d |\n| volume changes (config switch + SIGHUP) | %d |\n" % (a.cycles, reloads))
