@@ -64,6 +64,34 @@ void notify(const char* what) {
 #endif
 }
 
+// The watchdog period (0: none) systemd gave the kiosk (WATCHDOG_USEC in the environment).
+std::uint64_t watchdog_period_usec() {
+  std::uint64_t usec = 0;
+#if FOCUSDVR_HAVE_SYSTEMD
+  if (sd_watchdog_enabled(0, &usec) <= 0) usec = 0;
+#endif
+  return usec;
+}
+
+// A volume load blocks the main loop for seconds (a large series; the DICOM decoder's own time limit is per
+// file), longer than the 10 s watchdog. While one runs, the watchdog is widened to kLoadWatchdogUsec, and
+// set back and fed when it ends, so a slow load is not mistaken for a hung kiosk but a hung one still is.
+class WatchdogGrace {
+ public:
+  static constexpr std::uint64_t kLoadWatchdogUsec = 300000000;  // 5 min
+  explicit WatchdogGrace(std::uint64_t period_usec) : period_(period_usec) {
+    if (period_) notify(("WATCHDOG=1\nWATCHDOG_USEC=" + std::to_string(kLoadWatchdogUsec)).c_str());
+  }
+  ~WatchdogGrace() {
+    if (period_) notify(("WATCHDOG_USEC=" + std::to_string(period_) + "\nWATCHDOG=1").c_str());
+  }
+  WatchdogGrace(const WatchdogGrace&) = delete;
+  WatchdogGrace& operator=(const WatchdogGrace&) = delete;
+
+ private:
+  std::uint64_t period_;
+};
+
 
 Scene load_kiosk_scene(const std::string& path, const std::vector<std::string>& overrides) {
   if (path.empty() && overrides.empty()) return default_scene();
@@ -153,6 +181,7 @@ class Kiosk {
 };
 
 void Kiosk::load_scene() {
+  WatchdogGrace grace(watchdog_period_usec());
   Scene scene = load_kiosk_scene(cfg_.scene_path, opt_.scene_overrides);
 #if FOCUSDVR_HAVE_STUDY
   if (study_) {  // the case's scene; its volume is kept when the next case uses the same one
@@ -515,10 +544,7 @@ int Kiosk::run() {
   last_user_ns_ = start;
   last_change_ns_ = start - std::int64_t(cfg_.settle_ms * 1e6) - 1;  // the first frame is a still view
   bool ready_sent = false;
-  uint64_t watchdog_usec = 0;
-#if FOCUSDVR_HAVE_SYSTEMD
-  if (sd_watchdog_enabled(0, &watchdog_usec) <= 0) watchdog_usec = 0;
-#endif
+  const std::uint64_t watchdog_usec = watchdog_period_usec();
   std::int64_t last_watchdog = 0;
   const bool auto_exit = display_->kind() == DisplayKind::Headless && !opt_.keep_running && opt_.max_frames == 0;
 

@@ -19,8 +19,8 @@ if(NOT TARGET PkgConfig::FDVR_EGL)
   message(STATUS "EGL/GLES without pkg-config: ${FDVR_EGL_LIBRARY} ${FDVR_GLES_LIBRARY}")
 endif()
 
-# Connector/mode and backend selection are plain C++: their own library so tests need no DRM or EGL.
-add_library(focusdvr_kms_select STATIC kms_select.cpp display_kind.cpp)
+# Connector/mode and backend selection and the VT lock are plain C++: their own library so tests need no DRM or EGL.
+add_library(focusdvr_kms_select STATIC kms_select.cpp display_kind.cpp console_lock.cpp)
 target_include_directories(focusdvr_kms_select PUBLIC ${CMAKE_SOURCE_DIR})
 
 add_library(focusdvr_display STATIC display_common.cpp egl_util.cpp headless_display.cpp gl_presenter.cpp)

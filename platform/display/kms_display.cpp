@@ -1,7 +1,8 @@
 // KMS: full screen without X or Wayland. DRM picks the connector and mode (kms_select.h), GBM allocates
 // scan-out buffers, EGL (platform GBM) renders into them, and every present() is a page flip that completes
 // at vblank: the next frame waits for the flip event, so frames are paced to the display and never tear.
-// Keyboard and knobs reach the kiosk through the input hub (evdev), not through this backend.
+// Keyboard and knobs reach the kiosk through the input hub (evdev), not through this backend; the console's own
+// keyboard handling is switched off while the kiosk runs (console_lock.h).
 #include <fcntl.h>
 #include <gbm.h>
 #include <poll.h>
@@ -16,6 +17,7 @@
 #include <glob.h>
 #include <stdexcept>
 
+#include "console_lock.h"
 #include "display_backends.h"
 #include "egl_util.h"
 #include "kms_select.h"
@@ -110,6 +112,7 @@ class KmsDisplay final : public Display {
         card_ = card;
         setup(res, conns[size_t(ci)], conns[size_t(ci)].modes[size_t(mi)]);
         drmModeFreeResources(res);
+        lock_console();
         return;
       } catch (const InputError& e) {
         tried += card + ": " + e.what() + "; ";
@@ -171,7 +174,7 @@ class KmsDisplay final : public Display {
   std::string describe() const override {
     return "kms " + card_ + " " + connector_name_ + " " + std::to_string(mode_.hdisplay) + "x" +
            std::to_string(mode_.vdisplay) + "@" + std::to_string(refresh_of(mode_)).substr(0, 5) + "Hz; " +
-           describe_egl_gl(ctx_.display);
+           describe_egl_gl(ctx_.display) + "; console: " + console_status_;
   }
 
  private:
@@ -240,6 +243,15 @@ class KmsDisplay final : public Display {
     drmHandleEvent(fd_, &ev);
   }
 
+  void lock_console() {
+    std::string why;
+    std::unique_ptr<VtOps> vt = open_process_vt(why);
+    console_ = std::make_unique<ConsoleLock>(std::move(vt));
+    console_status_ = console_->status().empty() ? why : console_->status();
+  }
+
+  std::unique_ptr<ConsoleLock> console_;  // released last of all (declared first): the console comes back after the CRTC
+  std::string console_status_;
   int fd_ = -1;
   std::string card_, connector_name_;
   drmModeModeInfo mode_{};
