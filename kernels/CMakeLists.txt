@@ -9,6 +9,8 @@ add_library(focusdvr_kernels_common STATIC
   variant.cpp
   empty_space.cpp)
 target_include_directories(focusdvr_kernels_common PUBLIC ${CMAKE_SOURCE_DIR})
+# The empty-space bricks are built in parallel (empty_space.cpp).
+target_link_libraries(focusdvr_kernels_common PRIVATE OpenMP::OpenMP_CXX)
 
 if(FOCUSDVR_CUDA)
   add_library(focusdvr_cuda STATIC render_cuda.cu)

@@ -17,6 +17,9 @@ struct Volume {
   std::vector<float> voxels; // values in `units`; NaN/Inf are replaced at load (see sanitize_voxels)
   std::string units = "HU";  // "HU" (Hounsfield units) or "raw" (no physical mapping known)
   std::string source;        // file, folder or phantom name, for messages and --describe-volume
+  // Who the scan is of ("name, ID, study date"), only when the loader was asked to read it
+  // (LoadOptions::read_patient_identity, the kiosk's privacy.show_patient); empty otherwise: never read.
+  std::string patient_identity;
 
   std::size_t voxel_count() const {
     return static_cast<std::size_t>(dims.x) * static_cast<std::size_t>(dims.y) * static_cast<std::size_t>(dims.z);

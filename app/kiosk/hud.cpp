@@ -115,6 +115,14 @@ void Hud::draw(const HudModel& m, int w, int h, double dt_s) {
   for (const HudDevice& d : m.devices) ImGui::Text("%s: %s", d.name.c_str(), d.state.c_str());
   ImGui::End();
 
+  if (!m.patient.empty()) {  // bottom left, where a reader checks it before reading
+    ImGui::SetNextWindowBgAlpha(0.6f);
+    ImGui::SetNextWindowPos(ImVec2(margin, float(h) - margin), ImGuiCond_Always, ImVec2(0.f, 1.f));
+    ImGui::Begin("patient", nullptr, flags);
+    ImGui::Text("%s", m.patient.c_str());
+    ImGui::End();
+  }
+
   if (!m.message.empty()) {
     ImGui::SetNextWindowBgAlpha(0.6f);
     ImGui::SetNextWindowPos(ImVec2(float(w) * 0.5f, float(h) - margin), ImGuiCond_Always, ImVec2(0.5f, 1.f));

@@ -35,6 +35,7 @@ struct HudModel {
   int accumulated = 0, refine_frames = 0;
   int image_w = 0, image_h = 0;
   std::string message;       // last snapshot or pick result, shown for a few seconds
+  std::string patient;       // privacy.show_patient: "name, ID, study date"; empty: nothing shown
 };
 
 class Hud {

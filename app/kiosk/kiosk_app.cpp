@@ -193,7 +193,7 @@ void Kiosk::load_scene() {
       volume_ = load_scene_volume(scene);
   } else
 #endif
-  volume_ = load_scene_volume(scene);
+  volume_ = load_scene_volume(scene, cfg_.show_patient);  // the identity only where configured (never logged)
   build_render_params(scene, volume_);  // validates the lens against the volume now, not mid-loop
   view_ = std::make_unique<KioskView>(scene, volume_, display_->width(), display_->height());
   controls_ = ControlRegistry();
@@ -374,6 +374,7 @@ void Kiosk::render_frame(std::int64_t now) {
 
 HudModel Kiosk::hud_model() const {
   HudModel m;
+  m.patient = volume_.patient_identity;
   m.focus_mm = controls_.value("focus_distance");
   m.aperture_mm = controls_.value("aperture");
   m.half_range_mm = controls_.value("focus_half_range");

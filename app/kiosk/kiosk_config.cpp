@@ -83,6 +83,7 @@ KioskConfig parse_kiosk_config(const std::string& text, const std::string& origi
     c.pick_threshold = r.number("pick_threshold", c.pick_threshold, 0.01, 0.99);
   });
   section(top, "output", origin, [&](TomlReader& r) { c.snapshot_dir = r.string("snapshot_dir", c.snapshot_dir); });
+  section(top, "privacy", origin, [&](TomlReader& r) { c.show_patient = r.boolean("show_patient", c.show_patient); });
   top.finish();
   return c;
 }

@@ -41,6 +41,9 @@ struct KioskConfig {
   double pick_threshold = 0.3;    // accumulated opacity that counts as "the first significant opacity"
   // [output]
   std::string snapshot_dir = ".";
+  // [privacy]
+  bool show_patient = false;      // read the DICOM patient name/ID/study date and show them on the HUD (never
+                                  // logged; never in study mode, whose reading is blinded)
 };
 
 KioskConfig parse_kiosk_config(const std::string& toml_text, const std::string& origin);

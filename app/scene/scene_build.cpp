@@ -35,7 +35,7 @@ std::string num(double v) {
 
 }  // namespace
 
-Volume load_scene_volume(const Scene& scene) {
+Volume load_scene_volume(const Scene& scene, bool read_patient_identity) {
   const VolumeSpec& vs = scene.volume;
   if (vs.source.rfind("phantom:", 0) == 0) return make_phantom(vs.source.substr(8), vs.phantom_size);
   LoadOptions o;
@@ -44,6 +44,7 @@ Volume load_scene_volume(const Scene& scene) {
   o.raw_slope = vs.slope;
   o.raw_intercept = vs.intercept;
   o.units = vs.units;
+  o.read_patient_identity = read_patient_identity;
   return load_volume(vs.source, o);
 }
 

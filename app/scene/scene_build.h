@@ -9,7 +9,8 @@
 namespace fdvr {
 
 // Loads the scene's volume: a built-in phantom or a file/folder through platform/io.
-Volume load_scene_volume(const Scene& scene);
+// read_patient_identity: see LoadOptions (the kiosk's privacy.show_patient); tools never ask for it.
+Volume load_scene_volume(const Scene& scene, bool read_patient_identity = false);
 
 // Throws InputError for lens settings without a real image (L <= f) and for a TF written in HU on a volume whose
 // values are not HU.

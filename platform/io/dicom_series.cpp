@@ -47,10 +47,12 @@ const gdcm::Tag kOrientation(0x0020, 0x0037);
 const gdcm::Tag kSlope(0x0028, 0x1053);
 const gdcm::Tag kIntercept(0x0028, 0x1052);
 const gdcm::Tag kThickness(0x0018, 0x0050);
-// The tags the scan reads, in the order the child sends their values.
+// The tags the scan reads, in the order the child sends their values; the identity tags only on request.
 const gdcm::Tag kScanTags[] = {kSeriesUid, kModality, kRows, kCols, kPixelSpacing, kPosition, kOrientation,
                                kSlope, kIntercept, kThickness};
 constexpr std::size_t kScanTagCount = sizeof(kScanTags) / sizeof(kScanTags[0]);
+const gdcm::Tag kIdentityTags[] = {gdcm::Tag(0x0010, 0x0010), gdcm::Tag(0x0010, 0x0020), gdcm::Tag(0x0008, 0x0020)};
+constexpr std::size_t kIdentityTagCount = sizeof(kIdentityTags) / sizeof(kIdentityTags[0]);
 // A folder whose files crash GDCM this often is refused rather than restarting the scan once per file.
 constexpr int kMaxDecoderCrashes = 16;
 
@@ -88,6 +90,7 @@ std::string join_names(const std::vector<std::string>& files, std::size_t max_li
 // The per-file facts the scanner found; a file is an image slice only when all of them are present.
 struct SliceHeader {
   std::string file, uid, modality;
+  std::vector<std::string> identity;  // PatientName, PatientID, StudyDate when asked for
   int rows = 0, cols = 0;
   std::vector<double> spacing, position, orientation;
   double slope = 1.0, intercept = 0.0, thickness = 0.0;
@@ -110,8 +113,27 @@ bool read_header(const std::string& f, const TagValues& v, SliceHeader& h) {
   if (!slope.empty()) h.slope = slope[0];
   if (!intercept.empty()) h.intercept = intercept[0];
   if (!thickness.empty()) h.thickness = thickness[0];
+  for (std::size_t i = kScanTagCount; i < v.size(); ++i) h.identity.push_back(trimmed(v[i].c_str()));
   return !h.uid.empty() && h.rows > 0 && h.cols > 0 && h.spacing.size() == 2 && h.position.size() == 3 &&
          h.orientation.size() == 6;
+}
+
+// "DOE JOHN, ID 12345, study 2024-03-01" from PatientName (components split by ^), PatientID, StudyDate.
+std::string identity_label(const std::vector<std::string>& id) {
+  auto at = [&](std::size_t i) { return i < id.size() ? id[i] : std::string(); };
+  std::string name = at(0);
+  for (char& c : name)
+    if (c == '^') c = ' ';
+  while (!name.empty() && name.back() == ' ') name.pop_back();
+  std::string date = at(2);
+  if (date.size() == 8) date = date.substr(0, 4) + "-" + date.substr(4, 2) + "-" + date.substr(6, 2);
+  std::string out = name.empty() ? "(no name)" : name;
+  if (!at(1).empty()) out += ", ID " + at(1);
+  if (!date.empty()) out += ", study " + date;
+  // Only printable characters reach the screen (a hostile header must not draw control codes on the HUD).
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return out;
 }
 
 std::string fmt_values(const std::vector<double>& v) {
@@ -227,7 +249,9 @@ struct ScanResult {
 
 // Scans `files` with GDCM in a child, one file at a time so that a file that kills GDCM is known: it is
 // recorded as unreadable and a new child goes on with the next file.
-ScanResult scan_isolated(const std::string& folder, const std::vector<std::string>& files, double timeout_s) {
+ScanResult scan_isolated(const std::string& folder, const std::vector<std::string>& files, double timeout_s,
+                         bool identity) {
+  const std::size_t tag_count = kScanTagCount + (identity ? kIdentityTagCount : 0);
   ScanResult r;
   r.tags.resize(files.size());
   std::size_t start = 0;
@@ -242,6 +266,8 @@ ScanResult scan_isolated(const std::string& folder, const std::vector<std::strin
         try {
           gdcm::Scanner scanner;
           for (const gdcm::Tag& tag : kScanTags) scanner.AddTag(tag);
+          if (identity)
+            for (const gdcm::Tag& tag : kIdentityTags) scanner.AddTag(tag);
           const char* file = files[i].c_str();
           if (!scanner.Scan({files[i]}) || !scanner.IsKey(file)) {
             out.send(kNotDicom, Bytes().put(std::uint64_t(i)).view());
@@ -249,10 +275,13 @@ ScanResult scan_isolated(const std::string& folder, const std::vector<std::strin
           }
           Bytes b;
           b.put(std::uint64_t(i));
-          for (const gdcm::Tag& tag : kScanTags) {
+          auto put = [&](const gdcm::Tag& tag) {
             const char* v = scanner.GetValue(file, tag);
             b.put_string(v ? v : "");
-          }
+          };
+          for (const gdcm::Tag& tag : kScanTags) put(tag);
+          if (identity)
+            for (const gdcm::Tag& tag : kIdentityTags) put(tag);
           out.send(kTags, b.view());
         } catch (const std::bad_alloc&) {
           out.send(kUnreadable, Bytes().put(std::uint64_t(i)).put_string("GDCM ran out of memory reading it "
@@ -270,7 +299,7 @@ ScanResult scan_isolated(const std::string& folder, const std::vector<std::strin
       else if (kind == kNotDicom) r.not_dicom.push_back(files[i]);
       else if (kind == kUnreadable) r.unreadable.push_back({files[i], in.get_string()});
       else if (kind == kTags) {
-        TagValues v(kScanTagCount);
+        TagValues v(tag_count);
         for (std::string& x : v) x = in.get_string();
         r.tags[i] = std::move(v);
       }
@@ -358,7 +387,7 @@ Volume load_dicom_series(const std::string& folder, const LoadOptions& options) 
     throw InputError(folder + ": no readable DICOM file among its " + std::to_string(all_files.size()) +
                      " file(s) (" + join_names(broken) + ": incomplete file meta header)");
 
-  const ScanResult scanned = scan_isolated(folder, files, options.decoder_timeout_s);
+  const ScanResult scanned = scan_isolated(folder, files, options.decoder_timeout_s, options.read_patient_identity);
   for (const auto& [f, why] : scanned.unreadable) spdlog::warn("{}: ignoring {}: {}", folder, name_of(f), why);
   std::map<std::string, std::vector<SliceHeader>> series;
   std::vector<std::string> not_dicom = scanned.not_dicom, not_slices;
@@ -440,6 +469,7 @@ Volume load_dicom_series(const std::string& folder, const LoadOptions& options) 
   decode_isolated(folder, slices, mappings, stack, options.decoder_timeout_s);
   Volume v = stack_to_volume(stack, options.max_bytes);
   v.units = units;
+  if (options.read_patient_identity) v.patient_identity = identity_label(first.identity);
   sanitize_and_report(v);
   return v;
 }

@@ -24,6 +24,9 @@ struct LoadOptions {
   // DICOM: GDCM reads the files in a child process (see dicom_series.cpp); a file it takes longer than this
   // to scan or decode counts as one that crashed it.
   double decoder_timeout_s = 30;
+  // DICOM: also read PatientName, PatientID and StudyDate into Volume::patient_identity. Off by default, so
+  // that no patient identifier is read, shown or logged unless a deployment asks for it.
+  bool read_patient_identity = false;
 };
 
 // Loads a .nii / .nii.gz file or a folder of DICOM slices.

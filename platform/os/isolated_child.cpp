@@ -16,6 +16,11 @@
 
 #include "platform/error.h"
 
+// Under a sanitizer or libFuzzer, their death callback would treat the child's expected end (a decoder that
+// runs out of its address-space limit, an abort) as the fuzz target crashing and save a crash input. The child
+// clears it; without a sanitizer runtime the weak symbol is null and nothing happens.
+extern "C" void __sanitizer_set_death_callback(void (*callback)(void)) __attribute__((weak));
+
 namespace fdvr {
 namespace {
 
@@ -47,6 +52,7 @@ std::size_t inherited_address_space() {
   if (getppid() != parent) _exit(4);
   for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGPIPE, SIGTERM, SIGHUP, SIGINT})
     signal(sig, SIG_DFL);  // the parent's crash reporters and quit flags are not the child's
+  if (__sanitizer_set_death_callback) __sanitizer_set_death_callback(nullptr);
   rlimit no_core{0, 0};
   setrlimit(RLIMIT_CORE, &no_core);  // an expected abort in a decoder is no crash of ours to keep
   const std::size_t vm = inherited_address_space();

@@ -84,7 +84,7 @@ class ChildChannel {
 struct IsolationLimits {
   double idle_timeout_s = 30;  // the child is killed when no message arrives for this long
   // Address space the child may add to what it inherits (RLIMIT_AS); allocations beyond fail in the child.
-  std::size_t extra_address_space = std::size_t(2) << 30;
+  std::size_t extra_address_space = std::size_t(1) << 30;
 };
 
 struct ChildOutcome {

@@ -98,9 +98,12 @@ for h in "${names[@]}"; do
   # The harnesses' scratch files go to a private TMPDIR, removed afterwards (a crashed job leaves its own).
   scratch=$dir/tmp/$h
   mkdir -p "$scratch"
+  # dicom_series: GDCM runs in a child with its own time limit per file (4 s in the harness), up to 4 files.
+  timeout=10
+  [ "$h" = dicom_series ] && timeout=30
   TMPDIR=$scratch /usr/bin/time -f "%U %S" -o "$dir/logs/$h.time" \
     "$bin" -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 \
-    -print_funcs=0 -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -artifact_prefix="$art/" \
+    -print_funcs=0 -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=$timeout -artifact_prefix="$art/" \
     "$corpus/$h" >"$log" 2>&1 || true
   wall=$(( $(date +%s) - start ))
   rm -rf "$scratch"
@@ -127,7 +130,7 @@ if [ "$report" != "-" ]; then
     echo "# Fuzzing run, $date_tag"
     echo
     echo "\`scripts/hardening/fuzz.sh $seconds\` on $(nproc) cores ($(clang --version | head -1)), ASan + UBSan,"
-    echo "libFuzzer fork mode (1 job), \`-rss_limit_mb=2048 -timeout=10\`. Harnesses ran one after the other."
+    echo "libFuzzer fork mode (1 job), \`-rss_limit_mb=2048 -timeout=10\` (30 for dicom_series). Harnesses ran one after the other."
     echo "Commit: $(git rev-parse --short HEAD 2>/dev/null || echo unknown)."
     echo
     echo "$table"

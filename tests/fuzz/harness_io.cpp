@@ -31,6 +31,9 @@ namespace {
 LoadOptions fuzz_load_options() {
   LoadOptions o;
   o.max_bytes = std::size_t(64) << 20;
+  // GDCM takes seconds on some fuzzed files (under ASan): such a file counts as one that stops the decoder
+  // (dicom_series.cpp), which keeps an input of 4 such slices well inside the fuzzer's per-input timeout.
+  o.decoder_timeout_s = 4;
   return o;
 }
 

@@ -121,6 +121,21 @@ TEST(DicomBadInput, AFileThatAbortsGdcmIsSkippedAndTheSeriesLoads) {
   EXPECT_TRUE(with.voxels == without.voxels);
 }
 
+// Patient identifiers are read only when asked (the kiosk's privacy.show_patient), and then shown printable only.
+TEST(DicomPrivacy, PatientIdentityIsReadOnlyWhenAskedFor) {
+  SKIP_WITHOUT_SERIES();
+  test::TempDir tmp;
+  test::copy_series(tmp.path().string(), plain_names());
+  for (const std::string& n : plain_names()) test::set_patient(tmp.file(n), "DOE^JANE\x07", "FDVR-0001", "20240301");
+  const Volume plain = load_volume(tmp.path().string());
+  EXPECT_TRUE(plain.patient_identity.empty()) << plain.patient_identity;
+  LoadOptions o;
+  o.read_patient_identity = true;
+  const Volume named = load_volume(tmp.path().string(), o);
+  EXPECT_EQ(named.patient_identity, "DOE JANE?, ID FDVR-0001, study 2024-03-01");
+  EXPECT_TRUE(named.voxels == plain.voxels);
+}
+
 TEST(DicomBadInput, SizeLimit) {
   SKIP_WITHOUT_SERIES();
   LoadOptions o;

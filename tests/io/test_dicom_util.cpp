@@ -70,6 +70,14 @@ void set_series_uid(const std::string& file, const std::string& uid) {
   rewrite(file, [&](gdcm::DataSet& ds) { put_string(ds, gdcm::Tag(0x0020, 0x000e), gdcm::VR::UI, uid, '\0'); });
 }
 
+void set_patient(const std::string& file, const std::string& name, const std::string& id, const std::string& date) {
+  rewrite(file, [&](gdcm::DataSet& ds) {
+    put_string(ds, gdcm::Tag(0x0010, 0x0010), gdcm::VR::PN, name, ' ');
+    put_string(ds, gdcm::Tag(0x0010, 0x0020), gdcm::VR::LO, id, ' ');
+    put_string(ds, gdcm::Tag(0x0008, 0x0020), gdcm::VR::DA, date, ' ');
+  });
+}
+
 void set_orientation(const std::string& file, const std::string& iop) {
   rewrite(file, [&](gdcm::DataSet& ds) { put_string(ds, gdcm::Tag(0x0020, 0x0037), gdcm::VR::DS, iop, ' '); });
 }

@@ -16,6 +16,7 @@ void copy_series(const std::string& dir, const std::vector<std::string>& new_nam
 void set_series_uid(const std::string& file, const std::string& uid);
 void shrink_to(const std::string& file, int cols, int rows);  // also cuts the pixel data to match
 void set_orientation(const std::string& file, const std::string& iop);
+void set_patient(const std::string& file, const std::string& name, const std::string& id, const std::string& date);
 std::string read_tag_string(const std::string& file, unsigned short group, unsigned short element);
 
 // One slice as HU (raw * RescaleSlope + RescaleIntercept), read here with GDCM, cols x rows.

@@ -99,7 +99,9 @@ TEST(DofTfbb, TfbbBlurredSampleKeepsItsLevelWhateverTheLens) {
   // And the near block (TFBB-sharp, out of focus) takes its DoF blur: identical to DoF alone there.
   for (int y = 0; y < both.image.height; ++y)
     for (int x = 0; x < both.image.width; ++x)
-      if (in_near_only(x, y, both.image.width, both.image.height)) ASSERT_EQ(both.image.at(x, y).y, dof_only.image.at(x, y).y);
+      if (in_near_only(x, y, both.image.width, both.image.height)) {
+        ASSERT_EQ(both.image.at(x, y).y, dof_only.image.at(x, y).y);
+      }
 }
 
 TEST(EdgeHighlighting, EmptySpaceColourOnlyShowsAtBlurredEdgesAndNeverAsFog) {

@@ -159,8 +159,9 @@ TEST(EmptySpaceSkipping, NeverChangesADeterministicImage) {
     EXPECT_TRUE(test::bit_identical(a.image, b.image)) << o[0];
     EXPECT_LE(a.stats.steps, b.stats.steps) << o[0];
     // Without blur it must skip a lot on the phantom (with a wide aperture the blur reach may cover everything).
-    if (o[0].find("full-kernel") == std::string::npos)
+    if (o[0].find("full-kernel") == std::string::npos) {
       EXPECT_LT(a.stats.steps, b.stats.steps * 3 / 4) << "skipping must skip empty space (" << o[0] << ")";
+    }
   }
 }
 
