@@ -28,13 +28,16 @@ TEST(KioskConfig, ShippedConfigIsValidAndMatchesTheDefaults) {
   EXPECT_EQ(c.target_frame_ms, d.target_frame_ms);
   EXPECT_EQ(c.refine_frames, d.refine_frames);
   EXPECT_EQ(c.hud_font_px, d.hud_font_px);
+  EXPECT_FALSE(c.show_patient) << "patient identifiers must be off unless a deployment turns them on";
+  EXPECT_EQ(c.show_patient, d.show_patient);
 }
 
 TEST(KioskConfig, ValuesAreRead) {
   KioskConfig c = parse_kiosk_config(
       "[display]\nmode = \"headless\"\nwidth = 640\nkms_mode = \"1920x1080@60\"\n"
-      "[render]\ntarget_frame_ms = 20\n[state]\nfile = \"s.toml\"\n",
+      "[render]\ntarget_frame_ms = 20\n[state]\nfile = \"s.toml\"\n[privacy]\nshow_patient = true\n",
       "k.toml");
+  EXPECT_TRUE(c.show_patient);
   EXPECT_EQ(c.display, "headless");
   EXPECT_EQ(c.display_options.width, 640);
   EXPECT_EQ(c.target_frame_ms, 20);
