@@ -306,14 +306,15 @@ void Kiosk::reload_config() {
   }
   try {
     KioskConfig next = load_kiosk_config(opt_.config_path);
+    if (opt_.command_line) opt_.command_line(next);  // the command line still wins over the file
     const bool scene_changed = next.scene_path != cfg_.scene_path;
-    if (next.display != cfg_.display || next.display_options.width != cfg_.display_options.width)
+    const DisplayOptions& a = next.display_options, &b = cfg_.display_options;
+    if (next.display != cfg_.display || a.width != b.width || a.height != b.height || a.fullscreen != b.fullscreen ||
+        a.kms_card != b.kms_card || a.kms_connector != b.kms_connector || a.kms_mode != b.kms_mode)
       spdlog::warn("SIGHUP: display settings change only at a restart");
-    KioskConfig keep = cfg_;
+    next.display = cfg_.display;
+    next.display_options = cfg_.display_options;
     cfg_ = next;
-    cfg_.display = keep.display;
-    cfg_.display_options = keep.display_options;
-    if (!opt_.config.scene_path.empty() && opt_.config.scene_path != next.scene_path) cfg_.scene_path = keep.scene_path;
     quality_->set_target_ms(cfg_.target_frame_ms);
     hud_visible_ = cfg_.hud_visible;
     saver_ = std::make_unique<StateSaver>(cfg_.state_file, std::int64_t(cfg_.state_debounce_ms * 1e6));

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <string>
+#include <functional>
 #include <vector>
 
 #include "kiosk_config.h"
@@ -16,6 +17,9 @@ namespace fdvr {
 struct KioskOptions {
   KioskConfig config;
   std::string config_path;             // for SIGHUP reloads; empty: none
+  // The command line's settings (--scene, --display, --backend, --state-file, --size, ...), applied over the
+  // config file at start and again over each reloaded one, so a SIGHUP never drops them.
+  std::function<void(KioskConfig&)> command_line;
   std::vector<std::string> scene_overrides;  // --set dotted.key=value
   std::string script_path;
   std::vector<std::string> replay_paths;

@@ -41,22 +41,25 @@ int run(int argc, char** argv) {
   app.add_flag("--author", o.study_author, "study mode: author cases (save the view, mark, edit, delete)");
   CLI11_PARSE(app, argc, argv);
 
-  if (!config.empty()) o.config = fdvr::load_kiosk_config(config);
-  o.config_path = config;
-  if (!scene.empty()) o.config.scene_path = scene;
-  if (!display.empty()) o.config.display = display, o.display_given = true;
-  if (!backend.empty()) o.config.backend = backend;
-  if (!state_file.empty()) o.config.state_file = state_file;
-  if (!snapshot_dir.empty()) o.config.snapshot_dir = snapshot_dir;
-  if (no_hud) o.config.hud_visible = false;
+  int w = 0, h = 0;
   if (!size.empty()) {
-    int w = 0, h = 0;
     char tail = 0;
     if (std::sscanf(size.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 16384 || h > 16384)
       throw fdvr::InputError("--size " + size + ": expected WIDTHxHEIGHT, each 16..16384");
-    o.config.display_options.width = w;
-    o.config.display_options.height = h;
   }
+  o.display_given = !display.empty();
+  o.command_line = [=](fdvr::KioskConfig& c) {
+    if (!scene.empty()) c.scene_path = scene;
+    if (!display.empty()) c.display = display;
+    if (!backend.empty()) c.backend = backend;
+    if (!state_file.empty()) c.state_file = state_file;
+    if (!snapshot_dir.empty()) c.snapshot_dir = snapshot_dir;
+    if (no_hud) c.hud_visible = false;
+    if (w > 0) c.display_options.width = w, c.display_options.height = h;
+  };
+  if (!config.empty()) o.config = fdvr::load_kiosk_config(config);
+  o.config_path = config;
+  o.command_line(o.config);
   return fdvr::run_kiosk(o);
 }
 

@@ -136,6 +136,48 @@ TEST(KioskHeadless, BadConfigExitsWithTheKeyNamed) {
   EXPECT_NE(read_file(dir + "/log2.txt").find("display.mdoe"), std::string::npos) << read_file(dir + "/log2.txt");
 }
 
+// SIGHUP rereads the config file; what the command line set (here the state file) must survive the reload.
+TEST(KioskHeadless, ReloadKeepsTheCommandLineSettings) {
+  const std::string dir = temp_dir("reload");
+  const std::string state = dir + "/state.toml";
+  write(dir + "/kiosk.toml", "[render]\nrefine_frames = 8\n");
+  write(dir + "/move.script", "0 camera.yaw set 10\n+4000 camera.yaw set 33\n");
+  std::vector<std::string> a = base_args(dir);
+  a.insert(a.end(), {"--config", dir + "/kiosk.toml", "--state-file", state, "--script", dir + "/move.script",
+                     "--keep-running"});
+  Child k = spawn(a, dir + "/log.txt");
+  auto yaw_saved = [&](double want) {
+    try {
+      auto st = read_state(state);
+      return st && st->controls.count("camera.yaw") && st->controls.at("camera.yaw") == want;
+    } catch (const std::exception&) {
+      return false;
+    }
+  };
+  bool first = false, second = false;
+  for (int i = 0; i < 1200 && !first; ++i) {  // running, with the first move saved: the reload comes now
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (waitpid(k.pid, nullptr, WNOHANG) == k.pid) break;
+    first = yaw_saved(10);
+  }
+  if (!first) {
+    const int rc = wait_for(k, 1);
+    SKIP_WITHOUT_EGL(rc, dir + "/log.txt");
+    FAIL() << "state never saved: " << read_file(dir + "/log.txt");
+  }
+  kill(k.pid, SIGHUP);
+  for (int i = 0; i < 1500 && !second; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    second = yaw_saved(33);
+  }
+  kill(k.pid, SIGTERM);
+  EXPECT_EQ(wait_for(k, 60), 0);
+  const std::string log = read_file(dir + "/log.txt");
+  EXPECT_TRUE(second) << "after the reload the move to 33 was not saved: " << log;
+  EXPECT_NE(log.find("SIGHUP: reloaded"), std::string::npos) << log;
+  EXPECT_EQ(log.find("display settings change only at a restart"), std::string::npos) << log;
+}
+
 TEST(KioskHeadless, ViewIsRestoredAfterKill9) {
   const std::string dir = temp_dir("restore");
   const std::string state = dir + "/state.toml";
