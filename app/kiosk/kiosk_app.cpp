@@ -12,6 +12,7 @@
 #include <fstream>
 #include <memory>
 #include <sstream>
+#include <malloc.h>
 #include <time.h>
 
 #include "adaptive_quality.h"
@@ -444,6 +445,10 @@ void Kiosk::dump_state() const {
   j["image"] = {params_.camera.width, params_.camera.height};
   j["latency_ms"] = stats(latencies_ms_);
   j["snapshots"] = snapshot_count_;
+  // The C heap as glibc sees it: with the resident size this tells live growth (a leak, a growing container)
+  // from fragmentation (the soak's memory report).
+  const struct mallinfo2 mi = mallinfo2();
+  j["heap"] = {{"in_use_bytes", mi.uordblks + mi.hblkhd}, {"arena_bytes", mi.arena + mi.hblkhd}};
   write_file_atomic(opt_.dump_state_path, j.dump(2) + "\n", "the state dump");  // a reader never sees half
 }
 

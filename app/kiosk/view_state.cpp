@@ -29,8 +29,14 @@ DepthRange volume_depth_range(const Camera& cam, const Volume& v) {
   return r;
 }
 
-KioskView::KioskView(Scene base, const Volume& volume, int width, int height)
-    : base_(std::move(base)), presets_(preset_names()) {
+KioskView::KioskView(Scene base, const Volume& volume, int width, int height) : base_(std::move(base)) {
+  // preset.next cycles only through presets this volume can take: an HU preset on a volume without a known HU
+  // mapping is refused by the TF builder, and a control must never stop the kiosk.
+  for (const std::string& name : preset_names()) {
+    Scene s = base_;
+    apply_preset(s, name);
+    if (s.tf.units != "HU" || volume.units == "HU") presets_.push_back(name);
+  }
   Camera c = build_camera(base_.camera, volume, width, height, &distance_);
   target_ = c.position + c.forward * distance_;
   Vec3 corners[8];

@@ -131,7 +131,7 @@ def main():
     write_config("a.toml")
     capture = os.path.join(work, "soak.hid")
     if a.cycles:
-        make_capture(capture, a.cycles, a.duration - 60)
+        make_capture(capture, a.cycles, max(a.duration - 60, a.duration / 2))
     script = os.path.join(work, "soak.script")
     events = make_script(script, a.duration, rng)
     env = dict(os.environ, OMP_NUM_THREADS=str(a.threads))
@@ -208,15 +208,18 @@ def main():
         if dumps:
             f.write("\nFrame rate and render time over the run (from the kiosk's state dump, SIGUSR1 every 60 s; render "
                     "p50 is over its last 16384 frames), one row per ~10 min:\n\n")
-            f.write("| t s | frames | frames/s since last row | render p50 ms | frame p50 ms |\n|---|---|---|---|---|\n")
+            f.write("| t s | frames | frames/s since last row | render p50 ms | frame p50 ms | heap in use KiB | heap arena KiB |\n"
+                    "|---|---|---|---|---|---|---|\n")
             last = None
             for t, d in dumps:
                 if last is not None and t - last[0] < 570 and (t, d) != dumps[-1]:
                     continue
                 fps = (d["frames"] - last[1]["frames"]) / (t - last[0]) if last else d["frames"] / t
                 tm = d.get("timing_ms", {})
-                f.write("| %.0f | %d | %.1f | %.2f | %.2f |\n" % (t, d["frames"], fps, tm.get("render", {}).get("p50", 0),
-                                                                tm.get("frame", {}).get("p50", 0)))
+                heap = d.get("heap", {})
+                f.write("| %.0f | %d | %.1f | %.2f | %.2f | %d | %d |\n" % (
+                    t, d["frames"], fps, tm.get("render", {}).get("p50", 0), tm.get("frame", {}).get("p50", 0),
+                    heap.get("in_use_bytes", 0) // 1024, heap.get("arena_bytes", 0) // 1024))
                 last = (t, d)
         f.write("\nResident memory, descriptors and GPU memory every 10 s (t s, RSS KiB, fds, GPU MiB), first and last 5 "
                 "samples:\n\n```\n")

@@ -83,6 +83,36 @@ TEST(PickToFocus, FindsTheSurfaceDepthOfAnOpaqueSlab) {
   EXPECT_LT(pick_focus_depth(p, v, t, -5, 3), 0);                      // outside the image: nothing
 }
 
+// preset.next on a volume without HU (the soak's raw-unit sphere) must never reach an HU preset: the TF builder
+// refuses that, which ended the kiosk. Every preset the view offers builds; on an HU volume all are offered.
+TEST(KioskView, OffersOnlyPresetsTheVolumeCanTake) {
+  Scene raw = parse_scene_text(
+      "[volume]\nsource = \"phantom:sphere\"\nphantom_size = 16\n[tf]\nunits = \"raw\"\n[[tf.material]]\n"
+      "name = \"ball\"\ncolor = [0.9, 0.8, 0.6]\nopacity = [[0.2, 0.0], [1.0, 0.1]]\n",
+      "raw.toml");
+  Volume rv = load_scene_volume(raw);
+  ASSERT_NE(rv.units, "HU");
+  KioskView raw_view(raw, rv, 32, 24);
+  ControlRegistry c;
+  raw_view.configure(c);
+  const ControlSpec* p = c.find("preset.index");
+  ASSERT_NE(p, nullptr);
+  for (int i = int(p->min); i <= int(p->max); ++i) {
+    Scene s = raw;
+    s.tf = raw_view.transfer_function(i);
+    EXPECT_NO_THROW(build_transfer_table(s, rv)) << "preset " << i;
+  }
+  EXPECT_EQ(p->max, -1) << "every shipped preset is in HU";
+
+  Scene hu = default_scene();
+  hu.volume.phantom_size = 16;
+  Volume hv = load_scene_volume(hu);
+  KioskView hu_view(hu, hv, 32, 24);
+  ControlRegistry c2;
+  hu_view.configure(c2);
+  EXPECT_EQ(c2.find("preset.index")->max, double(preset_names().size()) - 1);
+}
+
 TEST(KioskView, ControlsMoveTheSceneFromItsStart) {
   Scene scene = default_scene();
   scene.volume.phantom_size = 16;
