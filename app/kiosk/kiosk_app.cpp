@@ -175,6 +175,7 @@ class Kiosk {
   // Timing samples for the p50/p99 report, per presented frame: fixed windows of the most recent (sample_window.h).
   SampleWindow latencies_ms_, frame_times_ms_, render_times_ms_, transfer_times_ms_;
   double transfer_ms_ = 0;
+  int bad_frames_ = 0;  // frames in a row the renderer refused (see the main loop)
   std::vector<std::uint8_t> screenshot_;
   int shot_w_ = 0, shot_h_ = 0;
   std::string message_;
@@ -655,7 +656,20 @@ int Kiosk::run() {
       if (saver_ && saver_->enabled()) timeout = std::min(timeout, cfg_.state_debounce_ms * 1e-3);
       if (timeout > 0) display_->wait_events(timeout);
     } else {
-      render_frame(now);
+      try {
+        render_frame(now);
+        bad_frames_ = 0;
+      } catch (const InputError& e) {
+        // A view the controls reached that the renderer refuses must not end an unattended kiosk: back to the
+        // scene's start view with a message, and give up only if even that keeps failing.
+        if (++bad_frames_ > 3) throw;
+        spdlog::error("{} (back to the scene's start view)", e.what());
+        controls_.reset_to_defaults();
+        view_->configure(controls_);
+        message_ = "That view could not be rendered: back to the start view";
+        message_until_ns_ = now + 4000000000LL;
+        continue;
+      }
       display_->present();
       const std::int64_t presented = now_ns();
       if (oldest_unpresented_ns_) {
