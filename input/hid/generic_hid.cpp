@@ -32,7 +32,9 @@ GenericHidDecoder::GenericHidDecoder(ReportDescriptor descriptor, GenericHidOpti
       c.max = f.logical_max;
       if (options_.physical_units && f.logical_max != f.logical_min && c.mode != Mode::Button) {
         double exponent = std::pow(10.0, f.unit_exponent);
-        c.scale = double(f.physical_max - f.physical_min) / double(f.logical_max - f.logical_min) * exponent;
+        // In double: a descriptor's 32-bit extents can differ by more than an int holds (found by fuzzing).
+        c.scale = (double(f.physical_max) - double(f.physical_min)) / (double(f.logical_max) - double(f.logical_min)) *
+                  exponent;
         c.offset = c.mode == Mode::Absolute ? f.physical_min * exponent - f.logical_min * c.scale : 0.0;
         c.min = f.logical_min * c.scale + c.offset;
         c.max = f.logical_max * c.scale + c.offset;

@@ -227,6 +227,10 @@ def main():
             f.write("...\n" if s is None else "%7.0f %8d %4d %s\n" % (s[0], s[1], s[2], "-" if s[3] is None else s[3]))
         f.write("```\n")
     print(open(a.out).read())
+    kiosk_log = open(os.path.join(work, "kiosk.log")).read()
+    open(a.out + ".kiosk.log", "w").write(kiosk_log)  # beside the report
+    if rc != 0:
+        print("kiosk exited with %s; the end of its log:\n%s" % (rc, "\n".join(kiosk_log.splitlines()[-30:])))
     sys.exit(0 if rc == 0 and growth < 1.0 else 1)
 
 
