@@ -184,6 +184,9 @@ class Kiosk {
 
 void Kiosk::load_scene() {
   WatchdogGrace grace(watchdog_period_usec());
+  struct TrimAfter {  // the old volume's memory goes back to the system once the new one is in
+    ~TrimAfter() { malloc_trim(0); }
+  } trim;
   Scene scene = load_kiosk_scene(cfg_.scene_path, opt_.scene_overrides);
 #if FOCUSDVR_HAVE_STUDY
   if (study_) {  // the case's scene; its volume is kept when the next case uses the same one

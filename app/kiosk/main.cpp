@@ -5,6 +5,9 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "kiosk_app.h"
 #include "platform/error.h"
@@ -12,7 +15,18 @@
 
 namespace {
 
+// A kiosk swaps volumes, images and tables of a megabyte and more for days. glibc's malloc raises its mmap
+// threshold each time such a block is freed, after which these blocks come from the heap and fragment it: the
+// hour-long soak saw the arena grow ~3 MiB an hour with the live heap flat. A fixed threshold keeps every large
+// block in its own mapping, returned to the system when freed.
+void keep_large_blocks_out_of_the_heap() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 256 * 1024);
+#endif
+}
+
 int run(int argc, char** argv) {
+  keep_large_blocks_out_of_the_heap();
   CLI::App app{"focusdvr: real-time CT volume rendering with depth of field, driven by physical controls"};
   fdvr::KioskOptions o;
   std::string config, scene, display, backend, state_file, snapshot_dir, size;
