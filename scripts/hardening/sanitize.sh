@@ -30,7 +30,7 @@ status=0
 # Tests that run the kiosk program load Mesa's EGL/llvmpipe driver, which leaves two 56-byte blocks at exit that
 # LeakSanitizer reports from an already unloaded library (no usable stack, so no suppression can name it without
 # hiding real leaks). Those tests run with leak detection off; ASan's memory errors and UBSan stay on for them.
-kiosk_runs='Kiosk(Headless|Window|Present|Replay)|StudyKiosk'
+kiosk_runs='Kiosk(Headless|Window|Present|Replay|Watchdog)|StudyKiosk'
 # shellcheck disable=SC2086
 ctest --test-dir "$dir" --output-on-failure -j"$jobs" -E "$kiosk_runs" ${CTEST_ARGS:-} || status=$?
 # shellcheck disable=SC2086
