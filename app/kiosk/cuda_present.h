@@ -16,8 +16,9 @@ class CudaGlTexture {
 
   // Converts w x h float4 pixels at `device_pixels` (top row first, times `scale`, clamped and rounded as
   // the CPU upload does) into `gl_texture`, whose storage must be w x h GL_RGBA8. The texture is registered
-  // (cudaGraphicsGLRegisterImage) at the first call and again when the texture or its size changes: a resize
-  // reallocates its storage, which ends the old registration. Throws std::runtime_error naming the CUDA call
+  // (cudaGraphicsGLRegisterImage) at the first call and again when the texture or its size changes. Call
+  // release() BEFORE re-specifying the texture's storage (glTexImage2D): CUDA's registration must not outlive
+  // the storage it maps. Throws std::runtime_error naming the CUDA call
   // that failed (e.g. when the GL context is not NVIDIA's and cannot be shared).
   void write(unsigned gl_texture, int w, int h, const void* device_pixels, float scale);
   void release();

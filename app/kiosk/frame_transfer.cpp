@@ -61,7 +61,10 @@ double FrameTransfer::transfer(Renderer& renderer, GlPresenter& presenter, int w
     float scale = 0;
     const void* frame = renderer.device_frame(&scale);
     try {
-      // The texture follows the image size (adaptive quality changes it; CudaGlTexture then re-registers).
+      // The texture follows the image size (adaptive quality changes it). A registered GL image must not be
+      // re-specified: unregister first, resize, and write() registers the new storage. (Resizing under the
+      // registration corrupted the surface: compute-sanitizer caught out-of-range surface writes in the soak.)
+      if (presenter.image_width() != width || presenter.image_height() != height) cuda_->release();
       presenter.ensure_size(width, height);
       cuda_->write(presenter.texture(), width, height, frame, scale);
       return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
