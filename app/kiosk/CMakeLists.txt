@@ -10,9 +10,20 @@ if(PKG_CONFIG_FOUND)
   pkg_check_modules(FDVR_SYSTEMD QUIET IMPORTED_TARGET libsystemd)
 endif()
 
+# The shipped bindings of the default kiosk (default_bindings.h says which and why), embedded at build time.
+set(shipped_bindings spacemouse.toml shuttle.toml powermate.toml surface_dial.toml foot_pedal.toml)
+list(TRANSFORM shipped_bindings PREPEND ${CMAKE_SOURCE_DIR}/config/bindings/)
+string(REPLACE ";" "," shipped_bindings_arg "${shipped_bindings}")
+set(bindings_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_bindings.cpp)
+add_custom_command(OUTPUT ${bindings_cpp}
+  COMMAND ${CMAKE_COMMAND} -DBINDINGS=${shipped_bindings_arg} -DOUT=${bindings_cpp}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_bindings.cmake
+  DEPENDS ${shipped_bindings} ${CMAKE_CURRENT_SOURCE_DIR}/embed_bindings.cmake
+  COMMENT "Embedding the shipped bindings")
+
 add_library(focusdvr_kiosk_core STATIC
   controls.cpp script.cpp kiosk_config.cpp state_file.cpp adaptive_quality.cpp focus_tools.cpp view_state.cpp
-  keyboard_mouse.cpp platform_report.cpp)
+  keyboard_mouse.cpp platform_report.cpp first_run_scene.cpp default_bindings.cpp ${bindings_cpp})
 target_include_directories(focusdvr_kiosk_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(focusdvr_kiosk_core PUBLIC focusdvr_scene focusdvr_kms_select focusdvr_headers focusdvr_os)
 

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -19,6 +20,8 @@
 #include "app/scene/scene.h"
 #include "app/scene/scene_build.h"
 #include "controls.h"
+#include "default_bindings.h"
+#include "first_run_scene.h"
 #include "focus_tools.h"
 #include "frame_transfer.h"
 #include "hud.h"
@@ -94,9 +97,9 @@ class WatchdogGrace {
 };
 
 
+// No scene configured: the first-run scene (first_run_scene.h), the phantom with depth of field on.
 Scene load_kiosk_scene(const std::string& path, const std::vector<std::string>& overrides) {
-  if (path.empty() && overrides.empty()) return default_scene();
-  const std::string text = path.empty() ? std::string() : read_scene_text(path);
+  const std::string text = path.empty() ? first_run_scene_text() : read_scene_text(path);
   return parse_scene_text(apply_overrides(text, overrides), path.empty() ? "<built-in>" : path);
 }
 
@@ -134,6 +137,7 @@ class Kiosk {
   const Image& frame_image() { return transfer_->host_image(*renderer_); }
   HudModel hud_model() const;
   void dump_state() const;
+  void log_device_changes(std::int64_t now);
 
   KioskOptions opt_;
   KioskConfig cfg_;
@@ -154,6 +158,7 @@ class Kiosk {
   std::unique_ptr<StateSaver> saver_;
 #if FOCUSDVR_HAVE_INPUT
   std::unique_ptr<InputHub> hub_;
+  std::vector<DeviceState> device_states_;  // as last logged, per hub source
 #endif
 #if FOCUSDVR_HAVE_STUDY
   std::unique_ptr<StudyMode> study_;  // --study: the case scenes, locked controls, the study screens
@@ -201,6 +206,12 @@ void Kiosk::load_scene() {
   volume_ = load_scene_volume(scene, cfg_.show_patient);  // the identity only where configured (never logged)
   build_render_params(scene, volume_);  // validates the lens against the volume now, not mid-loop
   view_ = std::make_unique<KioskView>(scene, volume_, display_->width(), display_->height());
+  if (cfg_.scene_path.empty() && scene.volume.source == "phantom:ct-angiography" && !scene.lens.focus_mm) {
+#if FOCUSDVR_HAVE_STUDY
+    if (!study_)
+#endif
+      view_->set_focus_point(first_run_focus_point());  // the first run focuses on the stenosis
+  }
   controls_ = ControlRegistry();
   view_->configure(controls_);
   renderer_->set_volume(volume_);
@@ -284,7 +295,10 @@ void Kiosk::handle(const ControlEvent& e, bool from_user) {
   if (!out.action.empty()) act(out.action, e);
   const bool sweeping = controls_.value("focus.sweep") != 0;
   if (sweeping && !was_sweeping) {
-    const DepthRange dr = volume_depth_range(params_.camera, volume_);
+    // The band from the view as it is now (params_ has no camera before the first frame: a sweep started by
+    // the first event, e.g. a pedal pressed at start, would otherwise get a zero band).
+    const Scene now_scene = view_->scene_for(controls_, display_->width(), display_->height());
+    const DepthRange dr = volume_depth_range(build_camera(now_scene.camera, volume_, display_->width(), display_->height()), volume_);
     const double band = cfg_.sweep_band_mm > 0 ? cfg_.sweep_band_mm : 0.5 * (dr.far_mm - dr.near_mm);
     sweep_.start(controls_.value("focus_distance"), band, cfg_.sweep_rate_hz, e.time_ns);
   } else if (!sweeping && was_sweeping) {
@@ -303,6 +317,27 @@ void Kiosk::handle(const ControlEvent& e, bool from_user) {
   if (study_) study_->observe(controls_, e.time_ns);  // logs an interactive trial's control changes
 #endif
 }
+
+#if FOCUSDVR_HAVE_INPUT
+// Each device's arrival and departure, named with its bindings file (or "no bindings"), in the log and for a
+// few seconds on the HUD.
+void Kiosk::log_device_changes(std::int64_t now) {
+  const std::vector<DeviceStatus> st = hub_->device_status();
+  device_states_.resize(st.size(), DeviceState::Waiting);
+  for (size_t i = 0; i < st.size(); ++i) {
+    const DeviceStatus& d = st[i];
+    if (d.state == device_states_[i]) continue;
+    device_states_[i] = d.state;
+    if (d.state != DeviceState::Connected && d.state != DeviceState::Disconnected && d.state != DeviceState::Failed)
+      continue;
+    const std::string what = d.name + " " + to_string(d.state) + " (" + d.bindings + ")";
+    if (d.state == DeviceState::Failed) spdlog::warn("device {} at {}: {}", what, d.path, d.message);
+    else spdlog::info("device {} at {}", what, d.path);
+    message_ = what;
+    message_until_ns_ = now + 3000000000LL;
+  }
+}
+#endif
 
 void Kiosk::reload_config() {
   if (opt_.config_path.empty()) {
@@ -407,7 +442,8 @@ HudModel Kiosk::hud_model() const {
   if (demo_active_) m.devices.push_back({"demo", "playing (any input stops it)"});
 #if FOCUSDVR_HAVE_INPUT
   if (hub_)
-    for (const DeviceStatus& d : hub_->device_status()) m.devices.push_back({d.name, to_string(d.state)});
+    for (const DeviceStatus& d : hub_->device_status())
+      m.devices.push_back({d.name, std::string(to_string(d.state)) + " - " + d.bindings});
 #endif
   m.backend = renderer_->device_name();
   m.frame_ms = frame_ms_;
@@ -481,6 +517,13 @@ int Kiosk::run() {
 #else
   if (!opt_.study_path.empty()) throw InputError("--study needs the study library (this build has FOCUSDVR_STUDY off)");
 #endif
+  if (!opt_.frames_out_dir.empty()) {  // --save-frames DIR: made here (with its parents) rather than refused
+    std::error_code ec;
+    std::filesystem::create_directories(opt_.frames_out_dir, ec);
+    if (ec || !std::filesystem::is_directory(opt_.frames_out_dir))
+      throw InputError("--frames-out " + opt_.frames_out_dir + ": cannot create the folder (" +
+                       (ec ? ec.message() : std::string("a file of that name exists")) + ")");
+  }
   // Validate the scene before touching the display (a bad file must not blank the screen), then load it for
   // the display's aspect.
   load_kiosk_scene(cfg_.scene_path, opt_.scene_overrides);
@@ -541,11 +584,18 @@ int Kiosk::run() {
     }
   }
 #if FOCUSDVR_HAVE_INPUT
-  if (!cfg_.bindings_path.empty() || !opt_.replay_paths.empty()) {
+  const bool live = cfg_.live_input && display_->kind() != DisplayKind::Headless;
+  if (live || !opt_.replay_paths.empty()) {
     hub_ = std::make_unique<InputHub>();
-    if (!cfg_.bindings_path.empty()) hub_->load_bindings(cfg_.bindings_path);
-    for (const std::string& r : opt_.replay_paths) hub_->add_replay(r);
-    if (cfg_.live_input && display_->kind() != DisplayKind::Headless && !cfg_.bindings_path.empty()) hub_->start_live();
+    std::string files;
+    for (const BindingsSource& b : kiosk_bindings(cfg_.bindings_paths)) {
+      if (b.text.empty()) hub_->load_bindings(b.origin);
+      else hub_->load_bindings_text(b.text, b.origin);
+      files += (files.empty() ? "" : ", ") + b.origin;
+    }
+    spdlog::info("bindings: {}", files);
+    for (const std::string& r : opt_.replay_paths) hub_->add_replay(r, {}, true);  // unbound: listed, not refused
+    if (live) hub_->start_live();
   }
 #else
   if (!opt_.replay_paths.empty()) throw InputError("--replay needs the input hub (this build has FOCUSDVR_INPUT off)");
@@ -557,7 +607,10 @@ int Kiosk::run() {
   bool ready_sent = false;
   const std::uint64_t watchdog_usec = watchdog_period_usec();
   std::int64_t last_watchdog = 0;
-  const bool auto_exit = display_->kind() == DisplayKind::Headless && !opt_.keep_running && opt_.max_frames == 0;
+  // Headless, the kiosk ends once the script (if any) has played and the view has converged; --max-frames is
+  // a cap on top of that, never a reason to wait.
+  const bool auto_exit = display_->kind() == DisplayKind::Headless && !opt_.keep_running;
+  bool exited_converged = false;
 
   while (!g_quit) {
     std::int64_t now = now_ns();
@@ -581,8 +634,10 @@ int Kiosk::run() {
     }
     if (keyboard_.quit_requested()) break;
 #if FOCUSDVR_HAVE_INPUT
-    if (hub_)
+    if (hub_) {
       for (const ControlEvent& e : hub_->poll(now)) handle(e, e.source.find("replay") == std::string::npos);
+      log_device_changes(now);
+    }
 #endif
     for (const ControlEvent& e : script_.poll(now, converged_)) handle(e, false);
     if (cfg_.demo_after_min > 0) {
@@ -649,7 +704,10 @@ int Kiosk::run() {
     }
 #endif
     if (idle) {
-      if (auto_exit && script_.finished()) break;
+      if (auto_exit && script_.finished()) {
+        exited_converged = true;
+        break;
+      }
       double timeout = cfg_.wait_timeout_ms * 1e-3;
 #if FOCUSDVR_HAVE_STUDY
       if (study_) timeout = std::min(timeout, study_->seconds_until_due(now));
@@ -713,7 +771,7 @@ int Kiosk::run() {
       shot.pixels[i] = {px[i * 4] / 255.f, px[i * 4 + 1] / 255.f, px[i * 4 + 2] / 255.f, 1.f};
     save_image(shot, opt_.screenshot_path, "screenshot");
   }
-  if (auto_exit && !g_quit) save_image(frame_image(), cfg_.snapshot_dir + "/focusdvr-headless.png", "converged frame");
+  if (exited_converged) save_image(frame_image(), cfg_.snapshot_dir + "/focusdvr-headless.png", "converged frame");
   dump_state();
   if (transfer_) spdlog::info("present: {}; frame {:.2f} ms mean, render {:.2f} ms, transfer {:.2f} ms", transfer_->describe(),
                               mean_of(frame_times_ms_.values()), mean_of(render_times_ms_.values()),

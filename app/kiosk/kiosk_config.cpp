@@ -50,7 +50,18 @@ KioskConfig parse_kiosk_config(const std::string& text, const std::string& origi
   });
   section(top, "scene", origin, [&](TomlReader& r) {
     c.scene_path = r.string("path", "");
-    c.bindings_path = r.string("bindings", "");
+    // One file (a string) or a list of them; "" or [] = the shipped set.
+    if (r.is_array("bindings")) {
+      const toml::array* a = r.array("bindings");
+      for (size_t i = 0; i < a->size(); ++i) {
+        const auto* v = (*a)[i].as_string();
+        if (!v) r.fail("bindings", "entry " + std::to_string(i) + " is not a string (a bindings file)");
+        c.bindings_paths.push_back(v->get());
+      }
+    } else if (r.has("bindings")) {
+      const std::string one = r.string("bindings", "");
+      if (!one.empty()) c.bindings_paths.push_back(one);
+    }
     c.live_input = r.boolean("live_input", c.live_input);
   });
   section(top, "render", origin, [&](TomlReader& r) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "platform/display/display.h"
 
@@ -15,7 +16,8 @@ struct KioskConfig {
   DisplayOptions display_options;
   // [scene]
   std::string scene_path;         // empty: the built-in phantom
-  std::string bindings_path;      // input hub bindings (hardware controls); empty: none
+  std::vector<std::string> bindings_paths;  // bindings files (hardware controls); empty: the shipped set
+                                            // (default_bindings.h); "shipped" names that set in a list
   bool live_input = true;         // open hardware devices (hub) in window and KMS modes
   // [render]
   std::string backend = "auto";   // auto (cuda if present, else cpu) | cpu | cuda

@@ -39,6 +39,8 @@ KioskView::KioskView(Scene base, const Volume& volume, int width, int height) : 
   }
   Camera c = build_camera(base_.camera, volume, width, height, &distance_);
   target_ = c.position + c.forward * distance_;
+  start_position_ = c.position;
+  start_forward_ = c.forward;
   Vec3 corners[8];
   volume_corners(volume, corners);
   for (const Vec3& p : corners) radius_ = std::max(radius_, length(p - target_));
@@ -46,7 +48,8 @@ KioskView::KioskView(Scene base, const Volume& volume, int width, int height) : 
 
 void KioskView::configure(ControlRegistry& c) const {
   const LensSpec& l = base_.lens;
-  const float focus = l.focus_mm ? *l.focus_mm : distance_;
+  float focus = l.focus_mm ? *l.focus_mm : distance_;
+  if (!l.focus_mm && has_focus_point_) focus = dot(focus_point_ - start_position_, start_forward_);
   // L must exceed the focal length; with a fixed magnification f = mL/(1+m) < L always holds.
   const double lo = l.focal_length_mm ? *l.focal_length_mm + 1.0 : 1.0;
   const double hi = std::max<double>(lo + 1.0, 8.0 * (distance_ + radius_));

@@ -19,6 +19,9 @@ class KioskView {
 
   // Ranges and defaults that depend on the scene and volume; call after loading and after preset changes.
   void configure(ControlRegistry& controls) const;
+  // Makes the start focus the depth of a patient point in the start view (the first-run scene focuses on
+  // its finding); a scene's own lens.focus_mm still wins.
+  void set_focus_point(Vec3 patient_mm) { focus_point_ = patient_mm, has_focus_point_ = true; }
   // The scene as the controls have it now, for a w x h image.
   Scene scene_for(const ControlRegistry& controls, int width, int height) const;
   // The TF of preset `index` (-1: the scene's own).
@@ -32,6 +35,9 @@ class KioskView {
   Scene base_;
   Vec3 target_;
   float distance_ = 0, radius_ = 0;
+  Vec3 start_position_, start_forward_;
+  Vec3 focus_point_;
+  bool has_focus_point_ = false;
   std::vector<std::string> presets_;
 };
 

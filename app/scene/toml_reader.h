@@ -19,6 +19,10 @@ class TomlReader {
       : t_(table), prefix_(std::move(prefix)), origin_(std::move(origin)) {}
 
   bool has(const std::string& key) const { return t_.contains(key); }
+  bool is_array(const std::string& key) const {
+    const toml::node* n = t_.get(key);
+    return n && n->is_array();
+  }
   std::string key_name(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
     throw InputError(origin_ + ": " + key_name(key) + ": " + what);

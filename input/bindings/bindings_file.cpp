@@ -199,6 +199,7 @@ BindingConfig parse_binding(Reader& r) {
 DeviceConfig parse_device(Reader& r, const std::string& origin) {
   DeviceConfig d;
   d.origin = origin + " " + r.path();
+  d.file = origin;
   d.driver = parse_driver(r);
   d.name = r.string("name", to_string(d.driver));
   d.grab = r.boolean("grab", true);

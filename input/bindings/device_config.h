@@ -78,6 +78,7 @@ struct DeviceConfig {
   GpioConfig gpio;            // drivers "gpio-encoder" / "gpio-button"
   std::vector<BindingConfig> bindings;
   std::string origin;         // "file.toml device[2]" for messages
+  std::string file;           // the bindings file it came from (HUD, log); empty: a device nobody bound
 
   // Whether a device that announces itself as `id` is this one (the driver's ID table when no match given).
   bool matches(const DeviceIdentity& id) const;

@@ -18,6 +18,7 @@ const char* to_string(DeviceState state);
 struct DeviceStatus {
   std::string name;     // from the bindings file
   std::string driver;   // spacemouse, shuttle, hid, evdev, gpio-encoder...
+  std::string bindings; // the bindings file its entry came from, or "no bindings" (listed, never an error)
   std::string path;     // /dev/hidraw3, /dev/input/event5, gpiochip0:17,18, replay file
   DeviceState state = DeviceState::Waiting;
   std::string message;  // last problem, e.g. "permission denied: see config/udev"

@@ -18,6 +18,7 @@ std::uint32_t HubCore::add_source(const DeviceConfig& config, const std::string&
   Source s{&config, {}, std::make_unique<BindingEngine>(config, config.name)};
   s.status.name = config.name;
   s.status.driver = to_string(config.driver);
+  s.status.bindings = config.file.empty() ? "no bindings" : config.file;
   s.status.path = path;
   s.status.replay = replay;
   sources_.push_back(std::move(s));

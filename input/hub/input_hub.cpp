@@ -34,7 +34,8 @@ void InputHub::load_bindings(const std::string& path) {
   for (DeviceConfig& d : more.devices) config_.devices.push_back(std::move(d));
 }
 
-void InputHub::add_replay(const std::string& path, ReplayOptions options) {
+void InputHub::add_replay(const std::string& path, ReplayOptions options, bool list_unbound) {
+  if (list_unbound) options.unbound = &unbound_;
   auto sources = open_replay(path, snapshot(), *core_, options);
   for (auto& s : sources) {
     replays_.push_back(std::move(s));

@@ -23,6 +23,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <string>
@@ -72,8 +73,9 @@ class InputHub {
   bool live() const { return live_ != nullptr; }
 
   // Replays a capture (hid-recorder, evemu or GPIO edge log) through the decoders of the matching device
-  // entry. Throws InputError for an unreadable or malformed file, or when no entry matches.
-  void add_replay(const std::string& path, ReplayOptions options = {});
+  // entry. Throws InputError for an unreadable or malformed file, or when no entry matches (with
+  // `list_unbound`, such a device is listed in device_status() as "no bindings" instead).
+  void add_replay(const std::string& path, ReplayOptions options = {}, bool list_unbound = false);
   bool replays_finished() const;
 
   // A device whose events come from code (tests, a virtual knob on the touch screen): returns the source
@@ -97,6 +99,7 @@ class InputHub {
   std::unique_ptr<HubCore> core_;
   std::vector<std::unique_ptr<ReplaySource>> replays_;
   std::vector<bool> replay_done_;
+  std::deque<DeviceConfig> unbound_;  // placeholder entries of replayed devices nobody bound
   std::unique_ptr<LiveDevices> live_;
   std::function<void(const DeviceStatus&, const DeviceEvent&)> tap_;
   std::uint64_t dropped_triggers_ = 0;

@@ -2,12 +2,15 @@
 // notifications, and on a rescan timer as the fallback and for GPIO), and one reader thread per open
 // device. A reader that ends (device unplugged) is joined and its device reopened when it reappears, as
 // the same HUD entry when it comes back at the same node.
+#include <algorithm>
 #include <condition_variable>
 #include <cstdio>
 #include <list>
 #include <map>
 #include <thread>
 
+#include "input/hid/shuttle.h"
+#include "input/hid/spacemouse.h"
 #include "input/hub/decoder_factory.h"
 #include "input/hub/hub_core.h"
 #include "input/hub/input_hub.h"
@@ -81,6 +84,26 @@ class LiveDevicesImpl : public LiveDevices {
     });
   }
 
+  // A control device focusdvr knows (3D mouse, shuttle) that no bindings entry claims: listed on the HUD and
+  // in the log as "no bindings" (so the user sees it was found), never opened, never an error. Other HID
+  // devices (keyboards, mice) are not listed.
+  static bool is_control_device(const DeviceIdentity& id) {
+    ShuttleModel m;
+    return is_3dconnexion_6dof(id.vid, id.pid) || contour_shuttle_model(id.vid, id.pid, m) ||
+           (id.vid == 0x045e && id.pid == 0x091b);
+  }
+  std::string list_unbound(const DeviceIdentity& id) {
+    auto it = unbound_.find(id.path);
+    if (it == unbound_.end()) {
+      DeviceConfig& d = unbound_configs_.emplace_back();
+      d.name = id.name.empty() ? "HID device" : id.name;
+      d.driver = DriverKind::Hid;
+      it = unbound_.emplace(id.path, hub_.add_source(d, id.path, false)).first;
+    }
+    hub_.set_state(it->second, DeviceState::Connected, "no bindings", monotonic_now_ns());
+    return id.path;
+  }
+
   std::uint32_t source_for(const DeviceConfig& d, const std::string& path) {
     std::int64_t id = hub_.find_source(d, path);
     return id >= 0 ? std::uint32_t(id) : hub_.add_source(d, path, false);
@@ -96,8 +119,10 @@ class LiveDevicesImpl : public LiveDevices {
         ++it;
       }
     }
+    std::vector<std::string> unbound_seen;
     for (const FoundDevice& f : enumerate_hidraw()) {
       const DeviceConfig* d = find_device_config(config_, f.identity, DeviceFamily::Hidraw);
+      if (!d && is_control_device(f.identity)) unbound_seen.push_back(list_unbound(f.identity));
       if (!d || running(f.identity.path)) continue;
       std::uint32_t id = source_for(*d, f.identity.path);
       std::string record;
@@ -124,6 +149,9 @@ class LiveDevicesImpl : public LiveDevices {
           run_evdev_reader(*d, ident, id, hub_, stop);
         });
       }
+    for (auto& [path, id] : unbound_)  // an unbound device that went away is listed as disconnected
+      if (std::find(unbound_seen.begin(), unbound_seen.end(), path) == unbound_seen.end())
+        hub_.set_state(id, DeviceState::Disconnected, "no bindings", monotonic_now_ns());
     for (auto& [d, id] : gpio_sources_) {
       std::string key = "gpio:" + gpio_path(*d);
       if (running(key)) continue;
@@ -150,6 +178,8 @@ class LiveDevicesImpl : public LiveDevices {
   HubCore& hub_;
   InputHubOptions options_;
   std::map<const DeviceConfig*, std::uint32_t> gpio_sources_;
+  std::map<std::string, std::uint32_t> unbound_;  // node -> source of a known device nobody bound
+  std::list<DeviceConfig> unbound_configs_;        // their placeholder entries (stable addresses)
   std::list<Reader> readers_;  // list: stable addresses for the threads' references
   std::unique_ptr<UsbHotplug> hotplug_;
   std::string hotplug_note_;

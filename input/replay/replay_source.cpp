@@ -174,9 +174,21 @@ std::vector<std::unique_ptr<ReplaySource>> open_replay(const std::string& path, 
   if (!(options.speed > 0)) throw InputError("replay speed must be positive");
   std::string text = read_text_file(path);
   std::vector<std::unique_ptr<ReplaySource>> sources;
+  // A device nobody bound: listed under its recorded name with "no bindings", nothing replayed.
+  auto unbound = [&](const DeviceIdentity& id, DeviceFamily family, DriverKind driver) {
+    if (!options.unbound || find_device_config(config, id, family)) return false;
+    DeviceConfig& d = options.unbound->emplace_back();
+    d.name = id.name.empty() ? id_text(id) : id.name;
+    d.driver = driver;
+    d.origin = path;
+    std::uint32_t sid = hub.add_source(d, "replay:" + path, true);
+    hub.set_state(sid, DeviceState::Connected, "no bindings", 0);
+    return true;
+  };
   switch (detect_recording_format(text, path)) {
     case RecordingFormat::HidRecorder:
       for (HidRecording& rec : parse_hid_recording(text, path)) {
+        if (unbound(rec.identity, DeviceFamily::Hidraw, DriverKind::Hid)) continue;
         const DeviceConfig& d = require_config(config, rec.identity, DeviceFamily::Hidraw, path);
         make_hid_decoder(d, rec.identity, rec.descriptor);  // validate before the HUD lists the device
         std::uint32_t id = hub.add_source(d, "replay:" + path, true);
@@ -185,6 +197,7 @@ std::vector<std::unique_ptr<ReplaySource>> open_replay(const std::string& path, 
       break;
     case RecordingFormat::Evemu: {
       EvdevRecording rec = parse_evemu_recording(text, path);
+      if (unbound(rec.identity, DeviceFamily::Evdev, DriverKind::Evdev)) break;
       const DeviceConfig& d = require_config(config, rec.identity, DeviceFamily::Evdev, path);
       std::uint32_t id = hub.add_source(d, "replay:" + path, true);
       sources.push_back(std::make_unique<EvdevReplay>(hub, id, std::move(rec), options));

@@ -3,6 +3,7 @@
 // 10 s capture runs 10 s of kiosk time, and rate-controlled inputs integrate exactly as they did live.
 #pragma once
 
+#include <deque>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,6 +15,9 @@ namespace fdvr {
 
 struct ReplayOptions {
   double speed = 1.0;  // > 1 plays faster
+  // Where a recorded device that no entry matches gets a placeholder entry (listed as "no bindings", its
+  // events unused) instead of an InputError; null: such a capture is refused.
+  std::deque<DeviceConfig>* unbound = nullptr;
 };
 
 class ReplaySource {

@@ -31,8 +31,9 @@ TEST(KioskReplay, ShuttleCaptureSetsApertureAndBlurAndSurvivesTheUnplug) {
   ASSERT_EQ(rc, 0) << "the kiosk must survive the unplug in the middle of the capture:\n" << read_file(dir + "/log.txt");
   auto state = nlohmann::json::parse(read_file(dir + "/dump.json"));
   const auto& c = state["controls"];
-  // Ring at +7 (full turn) for 0.2 s at 6 mm/s (power curve: (7/7)^2 = 1): aperture 0 -> 1.2 mm.
-  EXPECT_NEAR(c["aperture"].get<double>(), 1.2, 0.05);
+  // Ring at +7 (full turn) for 0.2 s at 6 mm/s (power curve: (7/7)^2 = 1): aperture 60 (the first-run scene's)
+  // -> 61.2 mm.
+  EXPECT_NEAR(c["aperture"].get<double>(), 61.2, 0.05);
   // 13 jog detents in all (10 before the unplug, 3 after), one blur level each, on the selected material (index 0,
   // the angiography preset's vessel wall, blur 5): 5 + 13 = 18.
   EXPECT_EQ(c["material.0.blur"].get<double>(), 18.0);

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <thread>
 
+#include "app/kiosk/first_run_scene.h"
 #include "app/kiosk/state_file.h"
 #include "app/kiosk/view_state.h"
 #include "app/scene/scene.h"
@@ -49,7 +50,7 @@ int count_differences(const Image& a, const Image& b) {
 TEST(KioskHeadless, FocusMoveChangesOnlyPixelsWhoseRaysLeaveTheBandAndCameraMoveChangesMore) {
   const std::string dir = temp_dir("focus");
   // The test's own view of the scene, to choose a focus band and to predict which pixels may change.
-  Scene scene = parse_scene_text(apply_overrides("", kSmall), "<built-in>");
+  Scene scene = parse_scene_text(apply_overrides(first_run_scene_text(), kSmall), "<built-in>");
   Volume v = load_scene_volume(scene);
   KioskView view(scene, v, 128, 96);
   ControlRegistry c;
@@ -122,6 +123,40 @@ TEST(KioskHeadless, FocusMoveChangesOnlyPixelsWhoseRaysLeaveTheBandAndCameraMove
   EXPECT_GT(camera_changed, focus_changed) << "an orbit should change more than a focus move";
   std::printf("pixels that must stay: %d (%d through the volume); changed by the focus move: %d, by the orbit: %d of %d\n",
               fixed, fixed_inside, focus_changed, camera_changed, 128 * 96);
+}
+
+// A frame cap is a cap, not a wait: with --script the headless kiosk ends once the script has played and the view
+// has converged, far below --frames; --save-frames makes its folder (with parents).
+TEST(KioskHeadless, ScriptRunExitsWhenConvergedWhateverTheFrameCapAndSaveFramesMakesItsFolder) {
+  const std::string dir = temp_dir("script_exit");
+  write(dir + "/k.toml", "[render]\nrefine_frames = 4\n");
+  write(dir + "/s.script", "0 camera.yaw add 10\nconverged snapshot trigger\n");
+  std::vector<std::string> a = base_args(dir);
+  const std::string frames = dir + "/not/yet/there";
+  a.insert(a.end(), {"--config", dir + "/k.toml", "--script", dir + "/s.script", "--frames", "100000", "--save-frames",
+                     frames, "--dump-state", dir + "/state.json"});
+  Child k = spawn(a, dir + "/log.txt");
+  const int rc = wait_for(k, 240);
+  SKIP_WITHOUT_EGL(rc, dir + "/log.txt");
+  ASSERT_EQ(rc, 0) << read_file(dir + "/log.txt");
+  auto state = nlohmann::json::parse(read_file(dir + "/state.json"));
+  EXPECT_TRUE(state["converged"].get<bool>());
+  const long n = state["frames"].get<long>();
+  EXPECT_GE(n, 4);
+  EXPECT_LT(n, 1000);
+  EXPECT_TRUE(file_exists(dir + "/snapshot_000.png"));
+  EXPECT_TRUE(file_exists(frames + "/frame_00000.png"));
+  char last[64];
+  std::snprintf(last, sizeof last, "/frame_%05ld.png", n - 1);
+  EXPECT_TRUE(file_exists(frames + last));
+  // A path that cannot be a folder is refused with its name, before any display opens.
+  write(dir + "/a_file", "x");
+  std::vector<std::string> b = base_args(dir);
+  b.insert(b.end(), {"--save-frames", dir + "/a_file", "--max-frames", "1"});
+  Child k2 = spawn(b, dir + "/log2.txt");
+  EXPECT_EQ(wait_for(k2, 60), 2);
+  EXPECT_NE(read_file(dir + "/log2.txt").find("a_file: cannot create the folder"), std::string::npos)
+      << read_file(dir + "/log2.txt");
 }
 
 TEST(KioskHeadless, BadConfigExitsWithTheKeyNamed) {
@@ -237,7 +272,7 @@ TEST(KioskWindow, RendersUnderXvfbWithHudOnlyInTheScreenshot) {
   auto run = [&](bool hud, const std::string& tag) {
     std::vector<std::string> a = {kBin, "--display", "window", "--size", "640x480", "--max-frames", "6",
                                   "--screenshot", dir + "/" + tag + ".png", "--frames-out", dir + "/" + tag, "--set",
-                                  "volume.phantom_size=48"};
+                                  "volume.phantom_size=48", "--set", "lens.aperture_mm=0"};  // no DoF: a cheap frame
     if (!hud) a.push_back("--no-hud");
     mkdir((dir + "/" + tag).c_str(), 0755);
     Child k = spawn(a, dir + "/" + tag + ".txt", {"DISPLAY=" + disp});

@@ -50,7 +50,7 @@ TEST(KioskWatchdog, WidenedDuringTheVolumeLoadThenRestoredAndFed) {
   ASSERT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
 
   Child c = spawn({FOCUSDVR_KIOSK_BIN, "--display", "headless", "--size", "96x64", "--snapshot-dir", dir, "--set",
-                   "volume.phantom_size=48"},  // headless: exits once the image has converged
+                   "volume.phantom_size=48", "--set", "lens.aperture_mm=0"},  // headless: exits once converged
                   dir + "/log.txt", {"NOTIFY_SOCKET=" + sock_path, "WATCHDOG_USEC=2000000"});
   const int rc = wait_for(c, 120);
   const std::vector<std::string> msgs = receive_all(fd, 0.2);
