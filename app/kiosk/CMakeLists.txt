@@ -7,7 +7,7 @@ find_package(CLI11 QUIET CONFIG)
 find_package(nlohmann_json QUIET)
 find_package(PkgConfig QUIET)  # optional: a bare GPU machine has neither pkg-config nor .pc files
 if(PKG_CONFIG_FOUND)
-  pkg_check_modules(FDVR_SYSTEMD QUIET IMPORTED_TARGET libsystemd)
+  pkg_check_modules(FDVR_SYSTEMD QUIET IMPORTED_TARGET libsystemd)  # tests/kiosk: whether the watchdog test can run
 endif()
 
 # The shipped bindings of the default kiosk (default_bindings.h says which and why), embedded at build time.
@@ -79,16 +79,13 @@ target_link_libraries(focusdvr_imgui_gles3 PUBLIC PkgConfig::FDVR_EGL)
 target_compile_options(focusdvr_imgui_gles3 PRIVATE -w)
 
 add_executable(focusdvr main.cpp kiosk_app.cpp hud.cpp frame_transfer.cpp)
-target_link_libraries(focusdvr PRIVATE focusdvr_kiosk_core focusdvr_display focusdvr_image_io focusdvr_imgui_gles3)
+target_link_libraries(focusdvr PRIVATE focusdvr_kiosk_core focusdvr_display focusdvr_image_io focusdvr_imgui_gles3
+  focusdvr_service)
 foreach(dep CLI11::CLI11 nlohmann_json::nlohmann_json)
   if(TARGET ${dep})
     target_link_libraries(focusdvr PRIVATE ${dep})
   endif()
 endforeach()
-if(FDVR_SYSTEMD_FOUND)
-  target_link_libraries(focusdvr PRIVATE PkgConfig::FDVR_SYSTEMD)
-  target_compile_definitions(focusdvr PRIVATE FOCUSDVR_HAVE_SYSTEMD=1)
-endif()
 # Reader study mode (study_*.cpp) when the study library is built (app/CMakeLists.txt adds it first).
 if(TARGET focusdvr_study)
   target_sources(focusdvr PRIVATE study_mode.cpp study_screen.cpp study_pick.cpp study_scene_toml.cpp)

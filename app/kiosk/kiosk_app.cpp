@@ -32,6 +32,7 @@
 #include "platform/error.h"
 #include "platform/image/image_io.h"
 #include "platform/os/atomic_file.h"
+#include "platform/os/service.h"
 #include "platform_report.h"
 #include "sample_window.h"
 #include "script.h"
@@ -44,58 +45,16 @@
 #if FOCUSDVR_HAVE_STUDY
 #include "study_mode.h"
 #endif
-#if FOCUSDVR_HAVE_SYSTEMD
-#include <systemd/sd-daemon.h>
-#endif
 
 namespace fdvr {
 
 namespace {
-
-std::atomic<bool> g_quit{false}, g_reload{false}, g_dump{false};
 
 std::int64_t now_ns() {
   timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return std::int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
 }
-
-void notify(const char* what) {
-#if FOCUSDVR_HAVE_SYSTEMD
-  sd_notify(0, what);
-#else
-  (void)what;
-#endif
-}
-
-// The watchdog period (0: none) systemd gave the kiosk (WATCHDOG_USEC in the environment).
-std::uint64_t watchdog_period_usec() {
-  std::uint64_t usec = 0;
-#if FOCUSDVR_HAVE_SYSTEMD
-  if (sd_watchdog_enabled(0, &usec) <= 0) usec = 0;
-#endif
-  return usec;
-}
-
-// A volume load blocks the main loop for seconds (a large series; the DICOM decoder's own time limit is per
-// file), longer than the 10 s watchdog. While one runs, the watchdog is widened to kLoadWatchdogUsec, and
-// set back and fed when it ends, so a slow load is not mistaken for a hung kiosk but a hung one still is.
-class WatchdogGrace {
- public:
-  static constexpr std::uint64_t kLoadWatchdogUsec = 300000000;  // 5 min
-  explicit WatchdogGrace(std::uint64_t period_usec) : period_(period_usec) {
-    if (period_) notify(("WATCHDOG=1\nWATCHDOG_USEC=" + std::to_string(kLoadWatchdogUsec)).c_str());
-  }
-  ~WatchdogGrace() {
-    if (period_) notify(("WATCHDOG_USEC=" + std::to_string(period_) + "\nWATCHDOG=1").c_str());
-  }
-  WatchdogGrace(const WatchdogGrace&) = delete;
-  WatchdogGrace& operator=(const WatchdogGrace&) = delete;
-
- private:
-  std::uint64_t period_;
-};
-
 
 // No scene configured: the first-run scene (first_run_scene.h), the phantom with depth of field on.
 Scene load_kiosk_scene(const std::string& path, const std::vector<std::string>& overrides) {
@@ -188,7 +147,7 @@ class Kiosk {
 };
 
 void Kiosk::load_scene() {
-  WatchdogGrace grace(watchdog_period_usec());
+  WatchdogGrace grace;
   struct TrimAfter {  // the old volume's memory goes back to the system once the new one is in
     ~TrimAfter() { malloc_trim(0); }
   } trim;
@@ -493,10 +452,7 @@ void Kiosk::dump_state() const {
 }
 
 int Kiosk::run() {
-  std::signal(SIGHUP, [](int) { g_reload = true; });
-  std::signal(SIGUSR1, [](int) { g_dump = true; });  // write --dump-state now (operations, the soak's samples)
-  std::signal(SIGTERM, [](int) { g_quit = true; });
-  std::signal(SIGINT, [](int) { g_quit = true; });
+  ServiceSignals::install();  // SIGHUP reload, SIGUSR1 state dump (operations, the soak's samples), SIGTERM/INT quit
 
   backend_ = resolve_backend(cfg_.backend);
   renderer_ = make_renderer(backend_ == "cuda" ? Backend::Cuda : Backend::Cpu);
@@ -605,17 +561,16 @@ int Kiosk::run() {
   last_user_ns_ = start;
   last_change_ns_ = start - std::int64_t(cfg_.settle_ms * 1e6) - 1;  // the first frame is a still view
   bool ready_sent = false;
-  const std::uint64_t watchdog_usec = watchdog_period_usec();
-  std::int64_t last_watchdog = 0;
+  ServiceWatchdog watchdog;
   // Headless, the kiosk ends once the script (if any) has played and the view has converged; --max-frames is
   // a cap on top of that, never a reason to wait.
   const bool auto_exit = display_->kind() == DisplayKind::Headless && !opt_.keep_running;
   bool exited_converged = false;
 
-  while (!g_quit) {
+  while (!ServiceSignals::quit()) {
     std::int64_t now = now_ns();
-    if (g_reload.exchange(false)) reload_config();
-    if (g_dump.exchange(false)) {
+    if (ServiceSignals::take_reload()) reload_config();
+    if (ServiceSignals::take_dump()) {
       try {
         dump_state();
       } catch (const InputError& e) {
@@ -713,7 +668,7 @@ int Kiosk::run() {
       if (study_) timeout = std::min(timeout, study_->seconds_until_due(now));
 #endif
       if (std::int64_t n = script_.ns_until_next(now); n >= 0) timeout = std::min(timeout, double(n) * 1e-9);
-      if (watchdog_usec) timeout = std::min(timeout, double(watchdog_usec) * 0.5e-6);
+      if (watchdog.max_wait_s() >= 0) timeout = std::min(timeout, watchdog.max_wait_s());
       if (saver_ && saver_->enabled()) timeout = std::min(timeout, cfg_.state_debounce_ms * 1e-3);
       if (timeout > 0) display_->wait_events(timeout);
     } else {
@@ -744,7 +699,7 @@ int Kiosk::run() {
       last_frame_ns_ = presented;
       ++frames_;
       if (!ready_sent) {
-        notify("READY=1");
+        service_notify("READY=1");
         ready_sent = true;
       }
       if (opt_.max_frames > 0 && frames_ >= opt_.max_frames) break;
@@ -757,12 +712,9 @@ int Kiosk::run() {
         spdlog::error("{}", e.what());
       }
     }
-    if (watchdog_usec && now - last_watchdog > std::int64_t(watchdog_usec) * 250) {  // every quarter period
-      notify("WATCHDOG=1");
-      last_watchdog = now;
-    }
+    watchdog.feed(now);
   }
-  notify("STOPPING=1");
+  service_notify("STOPPING=1");
   if (saver_) saver_->flush(saved_state());
   if (!opt_.screenshot_path.empty() && !screenshot_.empty()) {  // as shown, HUD included: asked for explicitly
     Image shot(shot_w_, shot_h_);
