@@ -23,7 +23,7 @@ add_custom_command(OUTPUT ${bindings_cpp}
 
 add_library(focusdvr_kiosk_core STATIC
   controls.cpp script.cpp kiosk_config.cpp state_file.cpp adaptive_quality.cpp focus_tools.cpp view_state.cpp
-  keyboard_mouse.cpp platform_report.cpp first_run_scene.cpp default_bindings.cpp ${bindings_cpp})
+  keyboard_mouse.cpp platform_report.cpp first_run_scene.cpp default_bindings.cpp view_model.cpp ${bindings_cpp})
 target_include_directories(focusdvr_kiosk_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(focusdvr_kiosk_core PUBLIC focusdvr_scene focusdvr_kms_select focusdvr_headers focusdvr_os)
 
@@ -78,7 +78,9 @@ target_compile_definitions(focusdvr_imgui_gles3 PUBLIC IMGUI_IMPL_OPENGL_ES3)
 target_link_libraries(focusdvr_imgui_gles3 PUBLIC PkgConfig::FDVR_EGL)
 target_compile_options(focusdvr_imgui_gles3 PRIVATE -w)
 
-add_executable(focusdvr main.cpp kiosk_app.cpp hud.cpp frame_transfer.cpp)
+# The loop's stages (kiosk_app.cpp wires them): control sources, frame renderer, present stage.
+add_executable(focusdvr main.cpp kiosk_app.cpp hud.cpp frame_transfer.cpp control_sources.cpp frame_renderer.cpp
+  present_stage.cpp)
 target_link_libraries(focusdvr PRIVATE focusdvr_kiosk_core focusdvr_display focusdvr_image_io focusdvr_imgui_gles3
   focusdvr_service)
 foreach(dep CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -87,14 +89,19 @@ foreach(dep CLI11::CLI11 nlohmann_json::nlohmann_json)
   endif()
 endforeach()
 # Reader study mode (study_*.cpp) when the study library is built (app/CMakeLists.txt adds it first).
+# Optional parts, chosen once here: each has a stand-in that refuses its options with the reason.
 if(TARGET focusdvr_study)
-  target_sources(focusdvr PRIVATE study_mode.cpp study_screen.cpp study_pick.cpp study_scene_toml.cpp)
+  target_sources(focusdvr PRIVATE study_kiosk_mode.cpp study_mode.cpp study_screen.cpp study_pick.cpp
+    study_scene_toml.cpp)
   target_link_libraries(focusdvr PRIVATE focusdvr_study)
-  target_compile_definitions(focusdvr PRIVATE FOCUSDVR_HAVE_STUDY=1)
+else()
+  target_sources(focusdvr PRIVATE study_kiosk_mode_none.cpp study_pick.cpp)
 endif()
 if(TARGET focusdvr_input)
+  target_sources(focusdvr PRIVATE hub_source.cpp)
   target_link_libraries(focusdvr PRIVATE focusdvr_input)
-  target_compile_definitions(focusdvr PRIVATE FOCUSDVR_HAVE_INPUT=1)
+else()
+  target_sources(focusdvr PRIVATE hub_source_none.cpp)
 endif()
 if(FOCUSDVR_CUDA)
   add_library(focusdvr_cuda_present STATIC cuda_present.cu)

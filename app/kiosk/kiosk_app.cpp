@@ -1,50 +1,35 @@
 #include "kiosk_app.h"
 
-#include <GLES3/gl3.h>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <malloc.h>
 #include <time.h>
 
-#include "adaptive_quality.h"
 #include "app/scene/scene.h"
 #include "app/scene/scene_build.h"
+#include "control_source.h"
 #include "controls.h"
-#include "default_bindings.h"
 #include "first_run_scene.h"
-#include "focus_tools.h"
-#include "frame_transfer.h"
+#include "frame_renderer.h"
 #include "hud.h"
-#include "kernels/renderer.h"
-#include "keyboard_mouse.h"
-#include "platform/display/display.h"
-#include "platform/display/gl_presenter.h"
+#include "kiosk_mode.h"
 #include "platform/error.h"
 #include "platform/image/image_io.h"
 #include "platform/os/atomic_file.h"
 #include "platform/os/service.h"
 #include "platform_report.h"
+#include "present_stage.h"
 #include "sample_window.h"
 #include "script.h"
 #include "state_file.h"
-#include "view_state.h"
-
-#if FOCUSDVR_HAVE_INPUT
-#include "input/hub/input_hub.h"
-#endif
-#if FOCUSDVR_HAVE_STUDY
-#include "study_mode.h"
-#endif
+#include "study_kiosk_mode.h"
+#include "view_model.h"
 
 namespace fdvr {
 
@@ -79,72 +64,91 @@ std::string resolve_backend(const std::string& wanted) {
   return cuda_backend_available() ? "cuda" : "cpu";
 }
 
+bool same_volume(const VolumeSpec& a, const VolumeSpec& b) {
+  return a.source == b.source && a.phantom_size == b.phantom_size && a.series_uid == b.series_uid &&
+         a.mapping == b.mapping && a.slope == b.slope && a.intercept == b.intercept;
+}
+
+// The kiosk: the stages of one frame, wired together. Control sources -> view model (-> frame request) ->
+// frame renderer -> present stage, with the active kiosk mode asked at fixed points and the service plumbing
+// (signals, watchdog, state file, state dump) around the loop.
 class Kiosk {
  public:
   explicit Kiosk(const KioskOptions& o) : opt_(o), cfg_(o.config) {}
   int run();
 
  private:
+  void start_mode();
   void load_scene();
+  void start_sources(std::int64_t start);
   void handle(const ControlEvent& e, bool from_user);
   void act(const std::string& action, const ControlEvent& e);
+  void pick_focus(std::int64_t now);
   void render_frame(std::int64_t now);
+  void after_present();
   void reload_config();
   void write_pending_snapshots();
   void save_image(const Image& img, const std::string& path, const char* what);
-  SavedState saved_state() const { return {view_->base().origin, controls_.persisted_values()}; }
-  const Image& frame_image() { return transfer_->host_image(*renderer_); }
+  void note(const std::string& message, std::int64_t now, double seconds);
+  Scene current_scene() const { return view_.view().scene_for(view_.controls(), present_->width(), present_->height()); }
   HudModel hud_model() const;
   void dump_state() const;
-  void log_device_changes(std::int64_t now);
+  int refine_frames() const { return std::max(cfg_.refine_frames, view_.view().base().quality.frames); }
 
   KioskOptions opt_;
   KioskConfig cfg_;
-  std::unique_ptr<Display> display_;
-  std::unique_ptr<GlPresenter> presenter_;
-  std::unique_ptr<Hud> hud_;
-  std::unique_ptr<Renderer> renderer_;
-  std::unique_ptr<FrameTransfer> transfer_;  // renderer -> presenter texture: zero-copy or upload
   std::string backend_;
   Volume volume_;
-  std::unique_ptr<KioskView> view_;
-  ControlRegistry controls_;
-  KeyboardMouse keyboard_;
-  FocusSweep sweep_;
-  ScriptPlayer script_, demo_;
-  bool demo_active_ = false;
-  std::unique_ptr<AdaptiveQuality> quality_;
+  ViewModel view_;
+  std::unique_ptr<FrameRenderer> renderer_;
+  std::unique_ptr<PresentStage> present_;
+  std::unique_ptr<KioskMode> mode_;  // --study: the case scenes, locked controls, the study screens
   std::unique_ptr<StateSaver> saver_;
-#if FOCUSDVR_HAVE_INPUT
-  std::unique_ptr<InputHub> hub_;
-  std::vector<DeviceState> device_states_;  // as last logged, per hub source
-#endif
-#if FOCUSDVR_HAVE_STUDY
-  std::unique_ptr<StudyMode> study_;  // --study: the case scenes, locked controls, the study screens
-#endif
+  // Control sources, polled in this order each loop.
+  KeyboardMouseSource* keyboard_ = nullptr;
+  ScriptSource* script_ = nullptr;
+  DemoSource* demo_ = nullptr;
+  std::vector<std::unique_ptr<ControlSource>> sources_;
 
   // Per-frame state.
   RenderParams params_;
-  TransferTable table_;
-  std::string table_key_;
-  bool hud_visible_ = true;
-  std::int64_t last_change_ns_ = 0, last_user_ns_ = 0, oldest_unpresented_ns_ = 0;
-  int accumulated_ = 0;
-  bool converged_ = false, pick_pending_ = false;
+  bool hud_visible_ = true, pick_pending_ = false;
   int snapshots_pending_ = 0, snapshot_count_ = 0;
   long frames_ = 0;
   QualityLevel level_;
-  double frame_ms_ = 0, render_ms_ = 0;
+  double frame_ms_ = 0, render_ms_ = 0, transfer_ms_ = 0;
   std::int64_t last_frame_ns_ = 0;
   // Timing samples for the p50/p99 report, per presented frame: fixed windows of the most recent (sample_window.h).
   SampleWindow latencies_ms_, frame_times_ms_, render_times_ms_, transfer_times_ms_;
-  double transfer_ms_ = 0;
   int bad_frames_ = 0;  // frames in a row the renderer refused (see the main loop)
-  std::vector<std::uint8_t> screenshot_;
-  int shot_w_ = 0, shot_h_ = 0;
   std::string message_;
   std::int64_t message_until_ns_ = 0;
 };
+
+void Kiosk::note(const std::string& message, std::int64_t now, double seconds) {
+  message_ = message;
+  message_until_ns_ = now + std::int64_t(seconds * 1e9);
+}
+
+void Kiosk::start_mode() {
+  if (opt_.study_path.empty()) return;
+  StudyLaunch so;
+  so.study_path = opt_.study_path;
+  so.reader_id = opt_.study_reader;
+  so.author = opt_.study_author;
+  so.keyboard = parse_display_kind(cfg_.display) != DisplayKind::Headless;
+  so.scene_overrides = opt_.scene_overrides;
+  if (!cfg_.scene_path.empty()) so.fallback_scene_text = read_scene_text(cfg_.scene_path), so.fallback_scene_origin = cfg_.scene_path;
+  so.pick = [this](double u, double v) {
+    Scene s = current_scene();
+    return pick_patient_point(build_render_params(s, volume_), volume_, build_transfer_table(s, volume_), u, v,
+                              float(cfg_.pick_threshold));
+  };
+  so.current_scene = [this] { return current_scene(); };
+  mode_ = make_study_mode(so);
+  cfg_.state_file.clear();  // every case starts from its own view
+  cfg_.demo_after_min = 0;
+}
 
 void Kiosk::load_scene() {
   WatchdogGrace grace;
@@ -152,29 +156,19 @@ void Kiosk::load_scene() {
     ~TrimAfter() { malloc_trim(0); }
   } trim;
   Scene scene = load_kiosk_scene(cfg_.scene_path, opt_.scene_overrides);
-#if FOCUSDVR_HAVE_STUDY
-  if (study_) {  // the case's scene; its volume is kept when the next case uses the same one
-    const VolumeSpec old = view_ ? view_->base().volume : VolumeSpec{};
-    scene = study_->scene();
-    const VolumeSpec& v = scene.volume;
-    if (!(view_ && old.source == v.source && old.phantom_size == v.phantom_size && old.series_uid == v.series_uid &&
-          old.mapping == v.mapping && old.slope == v.slope && old.intercept == v.intercept))
-      volume_ = load_scene_volume(scene);
-  } else
-#endif
-  volume_ = load_scene_volume(scene, cfg_.show_patient);  // the identity only where configured (never logged)
-  build_render_params(scene, volume_);  // validates the lens against the volume now, not mid-loop
-  view_ = std::make_unique<KioskView>(scene, volume_, display_->width(), display_->height());
-  if (cfg_.scene_path.empty() && scene.volume.source == "phantom:ct-angiography" && !scene.lens.focus_mm) {
-#if FOCUSDVR_HAVE_STUDY
-    if (!study_)
-#endif
-      view_->set_focus_point(first_run_focus_point());  // the first run focuses on the stenosis
+  if (mode_ && mode_->has_scene()) {  // the mode's scene; its volume is kept when the next one uses the same
+    const VolumeSpec old = view_.loaded() ? view_.view().base().volume : VolumeSpec{};
+    scene = mode_->scene();
+    if (!(view_.loaded() && same_volume(old, scene.volume))) volume_ = load_scene_volume(scene);
+  } else {
+    volume_ = load_scene_volume(scene, cfg_.show_patient);  // the identity only where configured (never logged)
   }
-  controls_ = ControlRegistry();
-  view_->configure(controls_);
+  build_render_params(scene, volume_);  // validates the lens against the volume now, not mid-loop
+  const Vec3 stenosis = first_run_focus_point();
+  const bool first_run = cfg_.scene_path.empty() && !mode_ && scene.volume.source == "phantom:ct-angiography" &&
+                         !scene.lens.focus_mm;  // the first run focuses on the stenosis
+  view_.load(scene, volume_, present_->width(), present_->height(), first_run ? &stenosis : nullptr);
   renderer_->set_volume(volume_);
-  table_key_.clear();
   spdlog::info("scene {}: volume {} ({}x{}x{}), {} materials", scene.origin, volume_.source, volume_.dims.x,
                volume_.dims.y, volume_.dims.z, scene.tf.materials.size());
 }
@@ -183,8 +177,7 @@ void Kiosk::save_image(const Image& img, const std::string& path, const char* wh
   try {
     write_image(img, path);
     spdlog::info("{} written to {}", what, path);
-    message_ = std::string(what) + ": " + path;
-    message_until_ns_ = now_ns() + 3000000000LL;
+    note(std::string(what) + ": " + path, now_ns(), 3);
   } catch (const InputError& e) {
     spdlog::error("{}", e.what());
   }
@@ -194,7 +187,7 @@ void Kiosk::write_pending_snapshots() {
   for (; snapshots_pending_ > 0; --snapshots_pending_) {
     char name[64];
     std::snprintf(name, sizeof name, "/snapshot_%03d.png", snapshot_count_++);
-    save_image(frame_image(), cfg_.snapshot_dir + name, "snapshot");
+    save_image(renderer_->host_image(), cfg_.snapshot_dir + name, "snapshot");
   }
 }
 
@@ -205,23 +198,11 @@ void Kiosk::act(const std::string& a, const ControlEvent& e) {
     // A converged view is saved as it is now (before any later event of the same batch changes it); a
     // moving one once it has converged.
     ++snapshots_pending_;
-    if (converged_) write_pending_snapshots();
+    if (view_.converged()) write_pending_snapshots();
   } else if (a == "reset") {
-    controls_.reset_to_defaults();
-    view_->configure(controls_);
-    sweep_.stop();
+    view_.reset();
   } else if (a == "preset.next") {
-    const ControlSpec* s = controls_.find("preset.index");
-    double next = controls_.value("preset.index") + 1;
-    if (next > s->max) next = s->min;
-    controls_.set("preset.index", next);
-    // The materials change with the preset: new per-material blur controls with the preset's defaults.
-    Scene tmp = view_->base();
-    tmp.tf = view_->transfer_function(int(next));
-    std::vector<std::string> names;
-    std::vector<int> blur;
-    for (const Material& m : tmp.tf.materials) names.push_back(m.name), blur.push_back(m.blur);
-    controls_.set_materials(names, blur, tmp.lens.n_max);
+    view_.next_preset();
   } else if (a == "hud.toggle") {
     hud_visible_ = !hud_visible_;
   } else if (a.rfind("study.", 0) == 0) {
@@ -231,72 +212,28 @@ void Kiosk::act(const std::string& a, const ControlEvent& e) {
 }
 
 void Kiosk::handle(const ControlEvent& e, bool from_user) {
-  if (from_user) {
-    last_user_ns_ = e.time_ns;
-    if (demo_active_) {  // any input returns control at once
-      demo_active_ = false;
-      spdlog::info("demo mode ended by {}", e.source);
-    }
-  }
-#if FOCUSDVR_HAVE_STUDY
-  if (study_ && study_->intercept(e)) return;  // study controls, or a control locked in this trial
-#endif
-  const bool was_sweeping = controls_.value("focus.sweep") != 0;
-  ControlOutcome out = controls_.apply(e);
+  if (from_user && demo_) demo_->user_input(e);  // any input returns control at once
+  if (mode_ && mode_->intercept(e)) return;      // the mode's controls, or a control locked in this trial
+  ControlRegistry& controls = view_.controls();
+  const bool was_sweeping = controls.value("focus.sweep") != 0;
+  ControlOutcome out = controls.apply(e);
   if (!out.known) {
     spdlog::warn("unknown control \"{}\" from {}", e.control, e.source);
     return;
   }
-  if (out.ignored) {
-    message_ = "focus locked";
-    message_until_ns_ = e.time_ns + 1500000000LL;
-  }
+  if (out.ignored) note("focus locked", e.time_ns, 1.5);
   if (!out.action.empty()) act(out.action, e);
-  const bool sweeping = controls_.value("focus.sweep") != 0;
-  if (sweeping && !was_sweeping) {
-    // The band from the view as it is now (params_ has no camera before the first frame: a sweep started by
-    // the first event, e.g. a pedal pressed at start, would otherwise get a zero band).
-    const Scene now_scene = view_->scene_for(controls_, display_->width(), display_->height());
-    const DepthRange dr = volume_depth_range(build_camera(now_scene.camera, volume_, display_->width(), display_->height()), volume_);
-    const double band = cfg_.sweep_band_mm > 0 ? cfg_.sweep_band_mm : 0.5 * (dr.far_mm - dr.near_mm);
-    sweep_.start(controls_.value("focus_distance"), band, cfg_.sweep_rate_hz, e.time_ns);
-  } else if (!sweeping && was_sweeping) {
-    sweep_.stop();
+  // The band from the view as it is now (params_ has no camera before the first frame: a sweep started by
+  // the first event, e.g. a pedal pressed at start, would otherwise get a zero band).
+  if ((controls.value("focus.sweep") != 0) != was_sweeping) {
+    const Scene now_scene = current_scene();
+    const DepthRange dr = volume_depth_range(build_camera(now_scene.camera, volume_, present_->width(), present_->height()), volume_);
+    view_.sweep_toggled(was_sweeping, dr, cfg_.sweep_band_mm, cfg_.sweep_rate_hz, e.time_ns);
   }
-  if (out.changed || !out.action.empty()) {
-    if (oldest_unpresented_ns_ == 0) oldest_unpresented_ns_ = e.time_ns;
-  }
-  if (out.changed || out.action == "reset" || out.action == "preset.next") {
-    last_change_ns_ = std::max(last_change_ns_, e.time_ns);
-    accumulated_ = 0;
-    converged_ = false;
-    if (saver_) saver_->changed(e.time_ns);
-  }
-#if FOCUSDVR_HAVE_STUDY
-  if (study_) study_->observe(controls_, e.time_ns);  // logs an interactive trial's control changes
-#endif
+  if (out.changed || !out.action.empty()) view_.note_unpresented(e.time_ns);
+  if (out.changed || out.action == "reset" || out.action == "preset.next") view_.mark_changed(e.time_ns);
+  if (mode_) mode_->observe(controls, e.time_ns);  // logs an interactive trial's control changes
 }
-
-#if FOCUSDVR_HAVE_INPUT
-// Each device's arrival and departure, named with its bindings file (or "no bindings"), in the log and for a
-// few seconds on the HUD.
-void Kiosk::log_device_changes(std::int64_t now) {
-  const std::vector<DeviceStatus> st = hub_->device_status();
-  device_states_.resize(st.size(), DeviceState::Waiting);
-  for (size_t i = 0; i < st.size(); ++i) {
-    const DeviceStatus& d = st[i];
-    if (d.state == device_states_[i]) continue;
-    device_states_[i] = d.state;
-    if (d.state != DeviceState::Connected && d.state != DeviceState::Disconnected && d.state != DeviceState::Failed)
-      continue;
-    const std::string what = d.name + " " + to_string(d.state) + " (" + d.bindings + ")";
-    if (d.state == DeviceState::Failed) spdlog::warn("device {} at {}: {}", what, d.path, d.message);
-    else spdlog::info("device {} at {}", what, d.path);
-    message_ = what;
-    message_until_ns_ = now + 3000000000LL;
-  }
-}
-#endif
 
 void Kiosk::reload_config() {
   if (opt_.config_path.empty()) {
@@ -314,109 +251,112 @@ void Kiosk::reload_config() {
     next.display = cfg_.display;
     next.display_options = cfg_.display_options;
     cfg_ = next;
-    quality_->set_target_ms(cfg_.target_frame_ms);
+    renderer_->set_target_ms(cfg_.target_frame_ms);
     hud_visible_ = cfg_.hud_visible;
     saver_ = std::make_unique<StateSaver>(cfg_.state_file, std::int64_t(cfg_.state_debounce_ms * 1e6));
+    view_.set_saver(saver_.get());
     if (scene_changed) load_scene();
-    accumulated_ = 0;
-    converged_ = false;
+    view_.restart_refinement();
     spdlog::info("SIGHUP: reloaded {}", opt_.config_path);
   } catch (const std::exception& e) {
     spdlog::error("SIGHUP: {} (keeping the running configuration)", e.what());
   }
 }
 
-void Kiosk::render_frame(std::int64_t now) {
-  const int dw = display_->width(), dh = display_->height();
-  const bool moving = sweep_.running() || now - last_change_ns_ < std::int64_t(cfg_.settle_ms * 1e6);
-  level_ = moving ? quality_->level() : QualityLevel{};
-  const int w = std::max(16, int(std::lround(dw * level_.scale))), h = std::max(16, int(std::lround(dh * level_.scale)));
-  Scene scene = view_->scene_for(controls_, w, h);
-  params_ = build_render_params(scene, volume_);
-  // The TF is re-baked only when the preset or a material's blur changed.
-  std::string key = std::to_string(int(controls_.value("preset.index")));
-  for (const Material& m : scene.tf.materials) key += "," + std::to_string(m.blur);
-  if (key != table_key_) {
-    table_ = build_transfer_table(scene, volume_);
-    renderer_->set_transfer(table_);
-    table_key_ = key;
-    accumulated_ = 0;
-  }
-  params_.step_mm *= level_.step_factor;
-  const bool accumulate = !moving && accumulated_ > 0;
-  params_.frame = moving ? uint32_t(frames_) : uint32_t(accumulated_);
-  render_ms_ = renderer_->render(params_, accumulate);
-  accumulated_ = moving ? 0 : accumulated_ + 1;
-  if (moving) quality_->update(level_, render_ms_);
-  // Zero-copy on the CUDA backend (device frame -> GL texture), else read_image + upload: frame_transfer.h.
-  transfer_ms_ = transfer_->transfer(*renderer_, *presenter_, params_.camera.width, params_.camera.height);
-  presenter_->draw(display_->framebuffer(), dw, dh);
+// Pick-to-focus acts on the current view (full resolution, screen centre or pointer).
+void Kiosk::pick_focus(std::int64_t now) {
+  pick_pending_ = false;
+  Scene s = current_scene();
+  RenderParams full = build_render_params(s, volume_);
+  const TransferTable& table = renderer_->table_for(s, volume_);
+  KeyboardMouse& keys = keyboard_->keys();
+  float px = 0.5f * float(present_->width()), py = 0.5f * float(present_->height());
+  if (keys.pick_at_pointer()) px = float(keys.pick_x()), py = float(keys.pick_y());
+  keys.clear_pick();
+  const float d = pick_focus_depth(full, volume_, table, px, py, float(cfg_.pick_threshold));
+  if (d > 0 && view_.controls().set("focus_distance", d)) view_.mark_changed(now);
+  note(d > 0 ? "focus picked at " + std::to_string(int(std::lround(d))) + " mm" : "pick: nothing opaque there", now, 2);
+}
 
-  const int refine = std::max(cfg_.refine_frames, scene.quality.frames);
-  converged_ = !moving && accumulated_ >= refine;
+void Kiosk::render_frame(std::int64_t now) {
+  const int dw = present_->width(), dh = present_->height();
+  const bool moving = view_.moving(now, cfg_.settle_ms);
+  level_ = renderer_->level(moving);
+  const int w = std::max(16, int(std::lround(dw * level_.scale))), h = std::max(16, int(std::lround(dh * level_.scale)));
+  const FrameRequest request = view_.request(w, h, moving, frames_);
+  RenderedFrame f = renderer_->render(request, level_, volume_, present_->presenter());
+  params_ = f.params;
+  render_ms_ = f.render_ms;
+  transfer_ms_ = f.transfer_ms;
+  const int refine = std::max(cfg_.refine_frames, request.scene.quality.frames);
+  view_.frame_rendered(moving, f.accumulated_after, refine);
   if (!opt_.frames_out_dir.empty()) {
     char name[64];
     std::snprintf(name, sizeof name, "/frame_%05ld.png", frames_);
-    write_image(frame_image(), opt_.frames_out_dir + name);
+    write_image(renderer_->host_image(), opt_.frames_out_dir + name);
   }
-  if (converged_ || sweep_.running()) write_pending_snapshots();
-  if (hud_visible_) {
-    HudModel m = hud_model();
-    m.refine_frames = refine;
-    hud_->draw(m, dw, dh, last_frame_ns_ ? double(now - last_frame_ns_) * 1e-9 : 1.0 / 60);
-  }
-#if FOCUSDVR_HAVE_STUDY
-  if (study_) study_->draw(dw, dh, now);
-#endif
-  // A screenshot is the framebuffer before the swap (afterwards its contents are undefined).
-  if (!opt_.screenshot_path.empty()) screenshot_ = read_framebuffer_rgba(dw, dh), shot_w_ = dw, shot_h_ = dh;
+  if (view_.converged() || view_.sweeping()) write_pending_snapshots();
+  HudModel m;
+  if (hud_visible_) m = hud_model(), m.refine_frames = refine;
+  present_->compose(hud_visible_ ? &m : nullptr, last_frame_ns_ ? double(now - last_frame_ns_) * 1e-9 : 1.0 / 60,
+                    [&] {
+                      if (mode_) mode_->draw(dw, dh, now);
+                    });
+}
+
+// Timings of a presented frame.
+void Kiosk::after_present() {
+  const std::int64_t presented = now_ns();
+  if (const std::int64_t t = view_.take_unpresented()) latencies_ms_.add(double(presented - t) * 1e-6);
+  frame_ms_ = last_frame_ns_ ? double(presented - last_frame_ns_) * 1e-6 : render_ms_;
+  if (last_frame_ns_) frame_times_ms_.add(frame_ms_);
+  render_times_ms_.add(render_ms_);
+  transfer_times_ms_.add(transfer_ms_);
+  last_frame_ns_ = presented;
+  ++frames_;
 }
 
 HudModel Kiosk::hud_model() const {
+  const ControlRegistry& c = view_.controls();
   HudModel m;
   m.patient = volume_.patient_identity;
-  m.focus_mm = controls_.value("focus_distance");
-  m.aperture_mm = controls_.value("aperture");
-  m.half_range_mm = controls_.value("focus_half_range");
+  m.focus_mm = c.value("focus_distance");
+  m.aperture_mm = c.value("aperture");
+  m.half_range_mm = c.value("focus_half_range");
   const DepthRange dr = volume_depth_range(params_.camera, volume_);
   m.depth_near_mm = dr.near_mm;
   m.depth_far_mm = dr.far_mm;
-  m.focus_locked = controls_.value("focus.lock") != 0;
-  m.sweeping = sweep_.running();
-  m.yaw = controls_.value("camera.yaw");
-  m.pitch = controls_.value("camera.pitch");
-  m.roll = controls_.value("camera.roll");
-  m.zoom = controls_.value("camera.zoom");
-  const int sel = int(controls_.value("material.select"));
-  for (size_t i = 0; i < controls_.material_names().size(); ++i)
-    m.materials.push_back({controls_.material_names()[i], int(std::lround(controls_.value("material." + std::to_string(i) + ".blur"))),
+  m.focus_locked = c.value("focus.lock") != 0;
+  m.sweeping = view_.sweeping();
+  m.yaw = c.value("camera.yaw");
+  m.pitch = c.value("camera.pitch");
+  m.roll = c.value("camera.roll");
+  m.zoom = c.value("camera.zoom");
+  const int sel = int(c.value("material.select"));
+  for (size_t i = 0; i < c.material_names().size(); ++i)
+    m.materials.push_back({c.material_names()[i], int(std::lround(c.value("material." + std::to_string(i) + ".blur"))),
                            int(i) == sel});
-  m.fbcc_mode = format_value(*controls_.find("fbcc.mode"), controls_.value("fbcc.mode"));
-  m.fbcc_strength = controls_.value("fbcc.strength");
-  m.edge = format_value(*controls_.find("edge.color"), controls_.value("edge.color"));
-  const int p = int(controls_.value("preset.index"));
-  m.preset = p < 0 ? (view_->base().tf_preset.empty() ? "scene TF" : view_->base().tf_preset) : preset_names()[size_t(p)];
-  m.devices.push_back({"keys/mouse", display_->kind() == DisplayKind::Window ? "on" : "n/a"});
-  if (script_.active()) m.devices.push_back({"script", script_.finished() ? "ended" : "playing"});
-  if (demo_active_) m.devices.push_back({"demo", "playing (any input stops it)"});
-#if FOCUSDVR_HAVE_INPUT
-  if (hub_)
-    for (const DeviceStatus& d : hub_->device_status())
-      m.devices.push_back({d.name, std::string(to_string(d.state)) + " - " + d.bindings});
-#endif
-  m.backend = renderer_->device_name();
+  m.fbcc_mode = format_value(*c.find("fbcc.mode"), c.value("fbcc.mode"));
+  m.fbcc_strength = c.value("fbcc.strength");
+  m.edge = format_value(*c.find("edge.color"), c.value("edge.color"));
+  const int p = int(c.value("preset.index"));
+  const Scene& base = view_.view().base();
+  m.preset = p < 0 ? (base.tf_preset.empty() ? "scene TF" : base.tf_preset) : preset_names()[size_t(p)];
+  for (const auto& s : sources_) s->hud_devices(m.devices);
+  m.backend = renderer_->renderer().device_name();
   m.frame_ms = frame_ms_;
   m.render_ms = render_ms_;
   m.scale = level_.scale;
   m.step_factor = level_.step_factor;
-  m.accumulated = accumulated_;
+  const int accumulated = view_.accumulated();
+  m.accumulated = accumulated;
   m.image_w = params_.camera.width;
   m.image_h = params_.camera.height;
-  const int refine = std::max(cfg_.refine_frames, view_->base().quality.frames);
+  const int refine = refine_frames();
   char st[96];
-  if (sweep_.running() || accumulated_ == 0) std::snprintf(st, sizeof st, "moving");
-  else if (accumulated_ < refine) std::snprintf(st, sizeof st, "refining %d/%d", accumulated_, refine);
-  else std::snprintf(st, sizeof st, "converged %d, idle", accumulated_);
+  if (view_.sweeping() || accumulated == 0) std::snprintf(st, sizeof st, "moving");
+  else if (accumulated < refine) std::snprintf(st, sizeof st, "refining %d/%d", accumulated, refine);
+  else std::snprintf(st, sizeof st, "converged %d, idle", accumulated);
   m.state = st;
   if (now_ns() < message_until_ns_) m.message = message_;
   return m;
@@ -425,14 +365,15 @@ HudModel Kiosk::hud_model() const {
 void Kiosk::dump_state() const {
   if (opt_.dump_state_path.empty()) return;
   nlohmann::json j;
-  for (const ControlSpec& s : controls_.specs())
-    if (s.kind != ControlKind::Trigger) j["controls"][s.name] = controls_.value(s.name);
+  const ControlRegistry& c = view_.controls();
+  for (const ControlSpec& s : c.specs())
+    if (s.kind != ControlKind::Trigger) j["controls"][s.name] = c.value(s.name);
   j["frames"] = frames_;
-  j["accumulated"] = accumulated_;
-  j["converged"] = converged_;
-  j["display"] = display_ ? display_->describe() : "";
+  j["accumulated"] = view_.accumulated();
+  j["converged"] = view_.converged();
+  j["display"] = present_ ? present_->display().describe() : "";
   j["backend"] = backend_;
-  j["present"] = transfer_ ? transfer_->describe() : "";
+  j["present"] = renderer_ && renderer_->presenting() ? renderer_->describe_present() : "";
   auto stats = [](const SampleWindow& w) {
     const std::vector<double> v = w.values();
     return nlohmann::json{{"count", w.total()}, {"mean", mean_of(v)}, {"p50", percentile(v, 0.5)}, {"p99", percentile(v, 0.99)}};
@@ -444,6 +385,7 @@ void Kiosk::dump_state() const {
   j["image"] = {params_.camera.width, params_.camera.height};
   j["latency_ms"] = stats(latencies_ms_);
   j["snapshots"] = snapshot_count_;
+  if (mode_) mode_->describe([&](const std::string& k, const std::string& v) { j["mode"][k] = v; });
   // The C heap as glibc sees it: with the resident size this tells live growth (a leak, a growing container)
   // from fragmentation (the soak's memory report).
   const struct mallinfo2 mi = mallinfo2();
@@ -451,28 +393,44 @@ void Kiosk::dump_state() const {
   write_file_atomic(opt_.dump_state_path, j.dump(2) + "\n", "the state dump");  // a reader never sees half
 }
 
+// Keyboard/mouse, the input hub, the script, the idle demo: one stream, polled in this order.
+void Kiosk::start_sources(std::int64_t start) {
+  auto keys = std::make_unique<KeyboardMouseSource>(
+      present_->display(),
+      [this](const UiEvent& u) { return mode_ && mode_->on_ui_event(u, present_->width(), present_->height()); },
+      [this](std::int64_t t) {
+        if (demo_) demo_->user_activity(t);
+      });
+  keys->keys().set_pan_scale(2.0 * view_.view().radius_mm() / std::max(1, present_->height()));
+  keyboard_ = keys.get();
+  sources_.push_back(std::move(keys));
+  HubSourceOptions hub;
+  hub.bindings_paths = cfg_.bindings_paths;
+  hub.replay_paths = opt_.replay_paths;
+  hub.live = cfg_.live_input && present_->display().kind() != DisplayKind::Headless;
+  hub.notice = [this](const std::string& what, std::int64_t now) { note(what, now, 3); };
+  if (auto h = make_hub_source(hub)) sources_.push_back(std::move(h));
+  auto known_control = [&](const std::string& n) { return (mode_ && mode_->is_mode_control(n)) || view_.controls().has(n); };
+  auto script = std::make_unique<ScriptSource>(opt_.script_path.empty() ? Script{} : load_script(opt_.script_path, known_control),
+                                               start);
+  script_ = script.get();
+  sources_.push_back(std::move(script));
+  if (cfg_.demo_after_min > 0) {
+    auto demo = std::make_unique<DemoSource>(
+        load_script(cfg_.demo_script, [&](const std::string& n) { return view_.controls().has(n); }), cfg_.demo_after_min,
+        start);
+    demo_ = demo.get();
+    sources_.push_back(std::move(demo));
+  }
+}
+
 int Kiosk::run() {
   ServiceSignals::install();  // SIGHUP reload, SIGUSR1 state dump (operations, the soak's samples), SIGTERM/INT quit
 
   backend_ = resolve_backend(cfg_.backend);
-  renderer_ = make_renderer(backend_ == "cuda" ? Backend::Cuda : Backend::Cpu);
-#if FOCUSDVR_HAVE_STUDY
-  if (!opt_.study_path.empty()) {
-    StudyModeOptions so;
-    so.study_path = opt_.study_path;
-    so.reader_id = opt_.study_reader;
-    so.author = opt_.study_author;
-    so.keyboard = parse_display_kind(cfg_.display) != DisplayKind::Headless;
-    so.scene_overrides = opt_.scene_overrides;
-    if (!cfg_.scene_path.empty()) so.fallback_scene_text = read_scene_text(cfg_.scene_path), so.fallback_scene_origin = cfg_.scene_path;
-    study_ = std::make_unique<StudyMode>(so);
-    study_->scene();       // a bad case scene is an error now, before the display opens
-    cfg_.state_file.clear();   // every case starts from its own view
-    cfg_.demo_after_min = 0;
-  }
-#else
-  if (!opt_.study_path.empty()) throw InputError("--study needs the study library (this build has FOCUSDVR_STUDY off)");
-#endif
+  renderer_ = std::make_unique<FrameRenderer>(backend_, cfg_.target_frame_ms, float(cfg_.min_scale),
+                                              float(cfg_.max_step_factor));
+  start_mode();  // a bad study or case scene is an error now, before the display opens
   if (!opt_.frames_out_dir.empty()) {  // --save-frames DIR: made here (with its parents) rather than refused
     std::error_code ec;
     std::filesystem::create_directories(opt_.frames_out_dir, ec);
@@ -483,53 +441,29 @@ int Kiosk::run() {
   // Validate the scene before touching the display (a bad file must not blank the screen), then load it for
   // the display's aspect.
   load_kiosk_scene(cfg_.scene_path, opt_.scene_overrides);
-  DisplayKind kind = parse_display_kind(cfg_.display);
   std::string why;
-  display_ = open_display(kind, cfg_.display_options, &why);
+  std::unique_ptr<Display> display = open_display(parse_display_kind(cfg_.display), cfg_.display_options, &why);
+  const std::string display_text = display->describe();
+  present_ = std::make_unique<PresentStage>(std::move(display), cfg_.hud_font_px, cfg_.hud_font, !opt_.screenshot_path.empty());
   load_scene();
-  const Scene& base = view_->base();
-  auto known_control = [&](const std::string& n) {
-#if FOCUSDVR_HAVE_STUDY
-    if (study_ && study_->is_study_control(n)) return true;
-#endif
-    return controls_.has(n);
-  };
-  if (!opt_.script_path.empty()) script_ = ScriptPlayer(load_script(opt_.script_path, known_control), now_ns());
-  Script demo_script;
-  if (cfg_.demo_after_min > 0)
-    demo_script = load_script(cfg_.demo_script, [&](const std::string& n) { return controls_.has(n); });
+  const Scene& base = view_.view().base();
 
-  spdlog::info("display: {}{}", display_->describe(), why.empty() ? "" : " (auto: " + why + ")");
-  spdlog::info("renderer: {} on {}", backend_, renderer_->device_name());
+  spdlog::info("display: {}{}", display_text, why.empty() ? "" : " (auto: " + why + ")");
+  spdlog::info("renderer: {} on {}", backend_, renderer_->renderer().device_name());
   std::vector<std::string> warnings;
   for (const std::string& l : jetson_report(&warnings)) spdlog::info("{}", l);
   for (const std::string& w : warnings) spdlog::warn("{}", w);
 
-  presenter_ = std::make_unique<GlPresenter>();
-  transfer_ = std::make_unique<FrameTransfer>(parse_present_mode(opt_.present), *renderer_);
-  hud_ = std::make_unique<Hud>(cfg_.hud_font_px, cfg_.hud_font);
-  hud_visible_ = cfg_.hud_visible;
-#if FOCUSDVR_HAVE_STUDY
-  if (study_) {
-    if (!study_->hud_allowed()) hud_visible_ = false;  // readers see only the case
-    study_->set_host({[this](double u, double v) {
-                        const int w = display_->width(), h = display_->height();
-                        Scene s = view_->scene_for(controls_, w, h);
-                        return pick_patient_point(build_render_params(s, volume_), volume_, build_transfer_table(s, volume_),
-                                                  u, v, float(cfg_.pick_threshold));
-                      },
-                      [this] { return view_->scene_for(controls_, display_->width(), display_->height()); }});
-  }
-#endif
-  quality_ = std::make_unique<AdaptiveQuality>(cfg_.target_frame_ms, float(cfg_.min_scale), float(cfg_.max_step_factor));
+  renderer_->start_present(parse_present_mode(opt_.present));
+  hud_visible_ = cfg_.hud_visible && (!mode_ || mode_->hud_allowed());  // readers see only the case
   saver_ = std::make_unique<StateSaver>(cfg_.state_file, std::int64_t(cfg_.state_debounce_ms * 1e6));
-  keyboard_.set_pan_scale(2.0 * view_->radius_mm() / std::max(1, display_->height()));
+  view_.set_saver(saver_.get());
 
   if (!cfg_.state_file.empty()) {
     try {
       if (auto s = read_state(cfg_.state_file)) {
         if (s->scene == base.origin) {
-          controls_.restore(s->controls);
+          view_.controls().restore(s->controls);
           spdlog::info("restored the last view from {}", cfg_.state_file);
         } else {
           spdlog::info("{} belongs to scene {}, not {}: starting from the scene's view", cfg_.state_file, s->scene, base.origin);
@@ -539,32 +473,14 @@ int Kiosk::run() {
       spdlog::warn("{} (starting from the scene's view)", e.what());
     }
   }
-#if FOCUSDVR_HAVE_INPUT
-  const bool live = cfg_.live_input && display_->kind() != DisplayKind::Headless;
-  if (live || !opt_.replay_paths.empty()) {
-    hub_ = std::make_unique<InputHub>();
-    std::string files;
-    for (const BindingsSource& b : kiosk_bindings(cfg_.bindings_paths)) {
-      if (b.text.empty()) hub_->load_bindings(b.origin);
-      else hub_->load_bindings_text(b.text, b.origin);
-      files += (files.empty() ? "" : ", ") + b.origin;
-    }
-    spdlog::info("bindings: {}", files);
-    for (const std::string& r : opt_.replay_paths) hub_->add_replay(r, {}, true);  // unbound: listed, not refused
-    if (live) hub_->start_live();
-  }
-#else
-  if (!opt_.replay_paths.empty()) throw InputError("--replay needs the input hub (this build has FOCUSDVR_INPUT off)");
-#endif
-
   const std::int64_t start = now_ns();
-  last_user_ns_ = start;
-  last_change_ns_ = start - std::int64_t(cfg_.settle_ms * 1e6) - 1;  // the first frame is a still view
+  start_sources(start);
+  view_.restart_still(start, cfg_.settle_ms);  // the first frame is a still view
   bool ready_sent = false;
   ServiceWatchdog watchdog;
   // Headless, the kiosk ends once the script (if any) has played and the view has converged; --max-frames is
   // a cap on top of that, never a reason to wait.
-  const bool auto_exit = display_->kind() == DisplayKind::Headless && !opt_.keep_running;
+  const bool auto_exit = present_->display().kind() == DisplayKind::Headless && !opt_.keep_running;
   bool exited_converged = false;
 
   while (!ServiceSignals::quit()) {
@@ -578,99 +494,48 @@ int Kiosk::run() {
       }
     }
     // 1. Controls from every source, in one stream.
-    for (const UiEvent& u : display_->poll_events()) {
-#if FOCUSDVR_HAVE_STUDY
-      if (study_ && study_->on_ui_event(u, display_->width(), display_->height())) {
-        last_user_ns_ = u.time_ns;
-        continue;
-      }
-#endif
-      for (const ControlEvent& e : keyboard_.translate(u)) handle(e, true);
-    }
-    if (keyboard_.quit_requested()) break;
-#if FOCUSDVR_HAVE_INPUT
-    if (hub_) {
-      for (const ControlEvent& e : hub_->poll(now)) handle(e, e.source.find("replay") == std::string::npos);
-      log_device_changes(now);
-    }
-#endif
-    for (const ControlEvent& e : script_.poll(now, converged_)) handle(e, false);
-    if (cfg_.demo_after_min > 0) {
-      if (!demo_active_ && now - last_user_ns_ > std::int64_t(cfg_.demo_after_min * 60e9)) {
-        demo_ = ScriptPlayer(demo_script, now);
-        demo_active_ = true;
-        spdlog::info("no input for {} min: demo mode", cfg_.demo_after_min);
-      }
-      if (demo_active_) {
-        if (demo_.finished()) demo_.restart(now);
-        for (const ControlEvent& e : demo_.poll(now, converged_)) handle(e, false);
+    bool quit = false;
+    for (const auto& source : sources_) {
+      std::vector<SourcedEvent> events;
+      source->poll(now, view_.converged(), events);
+      for (const SourcedEvent& e : events) handle(e.event, e.from_user);
+      if (source.get() == keyboard_ && keyboard_->keys().quit_requested()) {
+        quit = true;
+        break;
       }
     }
-    if (sweep_.running()) {
-      if (controls_.set("focus_distance", sweep_.focus_at(now))) {
-        last_change_ns_ = now;
-        accumulated_ = 0;
-        if (saver_) saver_->changed(now);
-      }
-    }
+    if (quit) break;
+    view_.advance_sweep(now);
     // 2. Pick-to-focus acts on the current view (full resolution, screen centre or pointer).
-    if (pick_pending_) {
-      pick_pending_ = false;
-      Scene s = view_->scene_for(controls_, display_->width(), display_->height());
-      RenderParams full = build_render_params(s, volume_);
-      if (table_key_.empty()) table_ = build_transfer_table(s, volume_);
-      float px = 0.5f * float(display_->width()), py = 0.5f * float(display_->height());
-      if (keyboard_.pick_at_pointer()) px = float(keyboard_.pick_x()), py = float(keyboard_.pick_y());
-      keyboard_.clear_pick();
-      const float d = pick_focus_depth(full, volume_, table_, px, py, float(cfg_.pick_threshold));
-      if (d > 0 && controls_.set("focus_distance", d)) {
-        last_change_ns_ = now;
-        accumulated_ = 0;
-        converged_ = false;
-        if (saver_) saver_->changed(now);
-      }
-      message_ = d > 0 ? "focus picked at " + std::to_string(int(std::lround(d))) + " mm" : "pick: nothing opaque there";
-      message_until_ns_ = now + 2000000000LL;
-    }
-#if FOCUSDVR_HAVE_STUDY
-    if (study_) {  // the case clock; the next case's scene (its clock waits until that image has converged)
-      study_->tick(now, converged_);
-      study_->observe(controls_, now);
-      if (study_->take_scene_change()) {
+    if (pick_pending_) pick_focus(now);
+    if (mode_) {  // the case clock; the next case's scene (its clock waits until that image has converged)
+      mode_->tick(now, view_.converged());
+      mode_->observe(view_.controls(), now);
+      if (mode_->take_scene_change()) {
         load_scene();
-        accumulated_ = 0;
-        converged_ = false;
-        last_change_ns_ = now - std::int64_t(cfg_.settle_ms * 1e6) - 1;  // a still view: full resolution
+        view_.restart_still(now, cfg_.settle_ms);
       }
     }
-#endif
     // A snapshot of a converged view is the image already rendered: no extra frame (which would add a sample).
-    if (converged_) write_pending_snapshots();
+    if (view_.converged()) write_pending_snapshots();
     // 3. Render and present, or idle.
-    const bool idle = converged_ && snapshots_pending_ == 0 && !sweep_.running();
-#if FOCUSDVR_HAVE_STUDY
-    if (idle && study_ && study_->needs_redraw(now)) {  // the study screen changed over a frozen image
-      presenter_->draw(display_->framebuffer(), display_->width(), display_->height());
-      study_->draw(display_->width(), display_->height(), now);
-      if (!opt_.screenshot_path.empty())
-        screenshot_ = read_framebuffer_rgba(display_->width(), display_->height()), shot_w_ = display_->width(),
-        shot_h_ = display_->height();
-      display_->present();
+    const bool idle = view_.converged() && snapshots_pending_ == 0 && !view_.sweeping();
+    if (idle && mode_ && mode_->needs_redraw(now)) {  // the mode's screen changed over a frozen image
+      present_->compose(nullptr, 0, [&] { mode_->draw(present_->width(), present_->height(), now); });
+      present_->present();
     }
-#endif
     if (idle) {
-      if (auto_exit && script_.finished()) {
+      if (auto_exit && script_->finished()) {
         exited_converged = true;
         break;
       }
       double timeout = cfg_.wait_timeout_ms * 1e-3;
-#if FOCUSDVR_HAVE_STUDY
-      if (study_) timeout = std::min(timeout, study_->seconds_until_due(now));
-#endif
-      if (std::int64_t n = script_.ns_until_next(now); n >= 0) timeout = std::min(timeout, double(n) * 1e-9);
+      if (mode_) timeout = std::min(timeout, mode_->seconds_until_due(now));
+      for (const auto& source : sources_)
+        if (const double s = source->seconds_until_due(now); s >= 0) timeout = std::min(timeout, s);
       if (watchdog.max_wait_s() >= 0) timeout = std::min(timeout, watchdog.max_wait_s());
       if (saver_ && saver_->enabled()) timeout = std::min(timeout, cfg_.state_debounce_ms * 1e-3);
-      if (timeout > 0) display_->wait_events(timeout);
+      if (timeout > 0) present_->display().wait_events(timeout);
     } else {
       try {
         render_frame(now);
@@ -680,24 +545,12 @@ int Kiosk::run() {
         // scene's start view with a message, and give up only if even that keeps failing.
         if (++bad_frames_ > 3) throw;
         spdlog::error("{} (back to the scene's start view)", e.what());
-        controls_.reset_to_defaults();
-        view_->configure(controls_);
-        message_ = "That view could not be rendered: back to the start view";
-        message_until_ns_ = now + 4000000000LL;
+        view_.reset();
+        note("That view could not be rendered: back to the start view", now, 4);
         continue;
       }
-      display_->present();
-      const std::int64_t presented = now_ns();
-      if (oldest_unpresented_ns_) {
-        latencies_ms_.add(double(presented - oldest_unpresented_ns_) * 1e-6);
-        oldest_unpresented_ns_ = 0;
-      }
-      frame_ms_ = last_frame_ns_ ? double(presented - last_frame_ns_) * 1e-6 : render_ms_;
-      if (last_frame_ns_) frame_times_ms_.add(frame_ms_);
-      render_times_ms_.add(render_ms_);
-      transfer_times_ms_.add(transfer_ms_);
-      last_frame_ns_ = presented;
-      ++frames_;
+      present_->present();
+      after_present();
       if (!ready_sent) {
         service_notify("READY=1");
         ready_sent = true;
@@ -707,7 +560,7 @@ int Kiosk::run() {
     now = now_ns();
     if (saver_) {
       try {
-        saver_->maybe_save(now, saved_state());
+        saver_->maybe_save(now, view_.saved_state());
       } catch (const InputError& e) {
         spdlog::error("{}", e.what());
       }
@@ -715,19 +568,12 @@ int Kiosk::run() {
     watchdog.feed(now);
   }
   service_notify("STOPPING=1");
-  if (saver_) saver_->flush(saved_state());
-  if (!opt_.screenshot_path.empty() && !screenshot_.empty()) {  // as shown, HUD included: asked for explicitly
-    Image shot(shot_w_, shot_h_);
-    const std::vector<std::uint8_t>& px = screenshot_;
-    for (size_t i = 0; i < shot.pixels.size(); ++i)
-      shot.pixels[i] = {px[i * 4] / 255.f, px[i * 4 + 1] / 255.f, px[i * 4 + 2] / 255.f, 1.f};
-    save_image(shot, opt_.screenshot_path, "screenshot");
-  }
-  if (exited_converged) save_image(frame_image(), cfg_.snapshot_dir + "/focusdvr-headless.png", "converged frame");
+  if (saver_) saver_->flush(view_.saved_state());
+  if (present_->has_screenshot()) save_image(present_->screenshot(), opt_.screenshot_path, "screenshot");  // HUD included
+  if (exited_converged) save_image(renderer_->host_image(), cfg_.snapshot_dir + "/focusdvr-headless.png", "converged frame");
   dump_state();
-  if (transfer_) spdlog::info("present: {}; frame {:.2f} ms mean, render {:.2f} ms, transfer {:.2f} ms", transfer_->describe(),
-                              mean_of(frame_times_ms_.values()), mean_of(render_times_ms_.values()),
-                              mean_of(transfer_times_ms_.values()));
+  spdlog::info("present: {}; frame {:.2f} ms mean, render {:.2f} ms, transfer {:.2f} ms", renderer_->describe_present(),
+               mean_of(frame_times_ms_.values()), mean_of(render_times_ms_.values()), mean_of(transfer_times_ms_.values()));
   spdlog::info("{} frames; control-to-present latency p50 {:.1f} ms, p99 {:.1f} ms over {} updates", frames_,
                percentile(latencies_ms_.values(), 0.5), percentile(latencies_ms_.values(), 0.99), latencies_ms_.total());
   return 0;

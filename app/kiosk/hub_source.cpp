@@ -1,0 +1,67 @@
+// The input hub as a control source (built with the input library).
+#include <spdlog/spdlog.h>
+
+#include "control_source.h"
+#include "default_bindings.h"
+#include "input/hub/input_hub.h"
+
+namespace fdvr {
+
+namespace {
+
+class HubSource : public ControlSource {
+ public:
+  explicit HubSource(const HubSourceOptions& o) : notice_(o.notice) {
+    std::string files;
+    for (const BindingsSource& b : kiosk_bindings(o.bindings_paths)) {
+      if (b.text.empty()) hub_.load_bindings(b.origin);
+      else hub_.load_bindings_text(b.text, b.origin);
+      files += (files.empty() ? "" : ", ") + b.origin;
+    }
+    spdlog::info("bindings: {}", files);
+    for (const std::string& r : o.replay_paths) hub_.add_replay(r, {}, true);  // unbound: listed, not refused
+    if (o.live) hub_.start_live();
+  }
+
+  void poll(std::int64_t now_ns, bool, std::vector<SourcedEvent>& out) override {
+    for (const ControlEvent& e : hub_.poll(now_ns)) out.push_back({e, e.source.find("replay") == std::string::npos});
+    log_device_changes(now_ns);
+  }
+
+  void hud_devices(std::vector<HudDevice>& out) const override {
+    for (const DeviceStatus& d : hub_.device_status())
+      out.push_back({d.name, std::string(to_string(d.state)) + " - " + d.bindings});
+  }
+
+ private:
+  // Each device's arrival and departure, named with its bindings file (or "no bindings"), in the log and for
+  // a few seconds on the HUD.
+  void log_device_changes(std::int64_t now) {
+    const std::vector<DeviceStatus> st = hub_.device_status();
+    states_.resize(st.size(), DeviceState::Waiting);
+    for (size_t i = 0; i < st.size(); ++i) {
+      const DeviceStatus& d = st[i];
+      if (d.state == states_[i]) continue;
+      states_[i] = d.state;
+      if (d.state != DeviceState::Connected && d.state != DeviceState::Disconnected && d.state != DeviceState::Failed)
+        continue;
+      const std::string what = d.name + " " + to_string(d.state) + " (" + d.bindings + ")";
+      if (d.state == DeviceState::Failed) spdlog::warn("device {} at {}: {}", what, d.path, d.message);
+      else spdlog::info("device {} at {}", what, d.path);
+      if (notice_) notice_(what, now);
+    }
+  }
+
+  InputHub hub_;
+  std::function<void(const std::string&, std::int64_t)> notice_;
+  std::vector<DeviceState> states_;  // as last logged, per hub source
+};
+
+}  // namespace
+
+std::unique_ptr<ControlSource> make_hub_source(const HubSourceOptions& options) {
+  if (!options.live && options.replay_paths.empty()) return nullptr;
+  return std::make_unique<HubSource>(options);
+}
+
+}  // namespace fdvr

@@ -1,0 +1,58 @@
+// A kiosk mode: something that takes over part of the kiosk on top of the usual view (the reader study, the
+// study browser). The loop asks the active mode, at fixed points of the data flow, whether it takes an input,
+// which scene to show, and what to draw over the image. Without a mode the kiosk is the plain viewer.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+
+#include "app/scene/scene.h"
+#include "controls.h"
+#include "input/control_event.h"
+#include "platform/display/display.h"
+
+namespace fdvr {
+
+class KioskMode {
+ public:
+  virtual ~KioskMode() = default;
+
+  // Names the mode adds to the script vocabulary (besides config/controls.md).
+  virtual bool is_mode_control(const std::string& name) const = 0;
+  // Before the control registry sees an event: true when the mode took it (its own controls) or refused it
+  // (a locked view), so the kiosk must not apply it.
+  virtual bool intercept(const ControlEvent& e) = 0;
+  // After control changes (each event, and once a loop): the mode sees the controls as they are now.
+  virtual void observe(const ControlRegistry& controls, std::int64_t now_ns) = 0;
+  // Keyboard, mouse and touch go here first; true when consumed.
+  virtual bool on_ui_event(const UiEvent& u, int fb_w, int fb_h) = 0;
+  // Every loop, after the controls.
+  virtual void tick(std::int64_t now_ns, bool view_converged) = 0;
+
+  // The scene to show (the mode decides the volume and start view); take_scene_change() is true once after
+  // it changed, and the kiosk then loads it.
+  virtual bool has_scene() const = 0;
+  virtual Scene scene() const = 0;
+  virtual bool take_scene_change() = 0;
+  // Whether the loaded volume can be kept for the next scene (same source and mapping).
+  virtual bool keep_volume_for_scene() const { return true; }
+
+  // Drawing over the presented image, and redraws the mode needs over a frozen image.
+  virtual void draw(int w, int h, std::int64_t now_ns) = 0;
+  virtual bool needs_redraw(std::int64_t now_ns) const = 0;
+  virtual double seconds_until_due(std::int64_t now_ns) const = 0;
+  // Whether the lens/view HUD may be shown, and whether the image is rendered at all (a full-screen list is
+  // drawn without the volume behind it).
+  virtual bool hud_allowed() const = 0;
+  virtual bool shows_image() const { return true; }
+
+  // Lines for the state dump (--dump-state): the mode's own state.
+  virtual void describe(std::function<void(const std::string& key, const std::string& value)> add) const {
+    (void)add;
+  }
+};
+
+}  // namespace fdvr

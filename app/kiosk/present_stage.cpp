@@ -1,0 +1,27 @@
+#include "present_stage.h"
+
+namespace fdvr {
+
+PresentStage::PresentStage(std::unique_ptr<Display> display, double hud_font_px, const std::string& hud_font,
+                           bool keep_screenshot)
+    : display_(std::move(display)), presenter_(std::make_unique<GlPresenter>()),
+      hud_(std::make_unique<Hud>(hud_font_px, hud_font)), keep_screenshot_(keep_screenshot) {}
+
+void PresentStage::compose(const HudModel* hud, double dt_s, const std::function<void()>& overlay) {
+  const int w = width(), h = height();
+  presenter_->draw(display_->framebuffer(), w, h);
+  if (hud) hud_->draw(*hud, w, h, dt_s);
+  if (overlay) overlay();
+  // A screenshot is the framebuffer before the swap (afterwards its contents are undefined).
+  if (keep_screenshot_) screenshot_ = read_framebuffer_rgba(w, h), shot_w_ = w, shot_h_ = h;
+}
+
+Image PresentStage::screenshot() const {
+  Image shot(shot_w_, shot_h_);
+  const std::vector<std::uint8_t>& px = screenshot_;
+  for (size_t i = 0; i < shot.pixels.size(); ++i)
+    shot.pixels[i] = {px[i * 4] / 255.f, px[i * 4 + 1] / 255.f, px[i * 4 + 2] / 255.f, 1.f};
+  return shot;
+}
+
+}  // namespace fdvr
