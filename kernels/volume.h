@@ -17,6 +17,10 @@ struct Volume {
   std::vector<float> voxels; // values in `units`; NaN/Inf are replaced at load (see sanitize_voxels)
   std::string units = "HU";  // "HU" (Hounsfield units) or "raw" (no physical mapping known)
   std::string source;        // file, folder or phantom name, for messages and --describe-volume
+  // What kind of source it came from, so messages can name it: "DICOM", "NIfTI" or "phantom" (empty: unknown).
+  std::string format;
+  std::string modality;      // DICOM Modality (CT, MR, PT, ...); empty for other formats
+  std::string series_uid;    // DICOM SeriesInstanceUID of the loaded series; empty for other formats
   // Who the scan is of ("name, ID, study date"), only when the loader was asked to read it
   // (LoadOptions::read_patient_identity, the kiosk's privacy.show_patient); empty otherwise: never read.
   std::string patient_identity;

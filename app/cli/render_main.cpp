@@ -20,12 +20,14 @@ namespace {
 
 int run(int argc, char** argv) {
   CLI::App app{"focusdvr-render: render one image of a CT scene with depth of field, TFBB and FBCC"};
-  std::string scene_path, volume_path, preset, out, backend = "cpu", describe, json_out;
+  std::string scene_path, volume_path, preset, out, backend = "cpu", describe, json_out, series_uid;
   std::vector<std::string> export_args, overrides;
   bool json = false;
   int frames = 0;
   app.add_option("scene", scene_path, "scene file (TOML); default: the built-in CT-angiography phantom");
-  app.add_option("--volume", volume_path, "volume to render instead of the scene's (NIfTI file or DICOM folder)");
+  app.add_option("--volume", volume_path, "volume to render instead of the scene's (NIfTI file, DICOM file or folder)");
+  app.add_option("--series-uid", series_uid, "DICOM: the SeriesInstanceUID to load when a folder holds several "
+                                             "(same as --set volume.series_uid=UID)");
   app.add_option("--preset", preset, "transfer-function preset instead of the scene's (ct-angiography, bone, soft-tissue)");
   app.add_option("--out", out, "output image (.png or .pfm)");
   app.add_option("--set", overrides, "override a scene key: dotted.key=value (repeatable)");
@@ -36,21 +38,26 @@ int run(int argc, char** argv) {
   app.add_option("--export-volume", export_args, "PATH OUT.nii[.gz]: write exactly what the renderer samples")->expected(2);
   CLI11_PARSE(app, argc, argv);
 
+  // Every path below reads the volume through the same scene (file + --set + --series-uid), so the series choice
+  // and the value mapping are the same for rendering, --describe-volume and --export-volume.
+  std::string text = scene_path.empty() ? std::string() : fdvr::read_scene_text(scene_path);
+  if (!series_uid.empty()) overrides.push_back("volume.series_uid=\"" + series_uid + "\"");
+  auto volume_scene = [&](const std::string& source) {
+    fdvr::Scene s = fdvr::parse_scene_text(fdvr::apply_overrides(text, overrides),
+                                           scene_path.empty() ? "<built-in>" : scene_path);
+    s.volume.source = source;  // relative to the working directory, not the scene
+    return s;
+  };
   if (!describe.empty()) {
-    fdvr::Scene s = fdvr::default_scene();
-    s.volume.source = describe;
-    std::cout << fdvr::describe_volume_json(fdvr::load_scene_volume(s)) << "\n";
+    std::cout << fdvr::describe_volume_json(fdvr::load_scene_volume(volume_scene(describe))) << "\n";
     return 0;
   }
   if (!export_args.empty()) {
-    fdvr::Scene s = fdvr::default_scene();
-    s.volume.source = export_args[0];
-    fdvr::export_nifti(fdvr::load_scene_volume(s), export_args[1]);
+    fdvr::export_nifti(fdvr::load_scene_volume(volume_scene(export_args[0])), export_args[1]);
     return 0;
   }
   if (out.empty()) throw fdvr::InputError("--out IMAGE.png is required");
 
-  std::string text = scene_path.empty() ? std::string() : fdvr::read_scene_text(scene_path);
   if (!volume_path.empty()) overrides.insert(overrides.begin(), "volume.source=\"" + volume_path + "\"");
   if (!preset.empty()) overrides.insert(overrides.begin(), "tf.preset=\"" + preset + "\"");
   fdvr::Scene scene = fdvr::parse_scene_text(fdvr::apply_overrides(text, overrides),

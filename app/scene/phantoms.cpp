@@ -61,6 +61,7 @@ Volume grid(int nx, int ny, int nz, const std::string& name, const std::string& 
   v.dims = {nx, ny, nz};
   v.units = units;
   v.source = "phantom:" + name;
+  v.format = "phantom";
   float sp = kPhantomExtentMm / float(std::max(nx, std::max(ny, nz)));
   v.index_to_patient.A = Mat3{{{sp, 0, 0}, {0, sp, 0}, {0, 0, sp}}};
   v.index_to_patient.t = {-0.5f * sp * float(nx - 1), -0.5f * sp * float(ny - 1), -0.5f * sp * float(nz - 1)};

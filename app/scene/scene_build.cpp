@@ -171,12 +171,21 @@ RenderParams build_render_params(const Scene& s, const Volume& v) {
 }
 
 TransferTable build_transfer_table(const Scene& s, const Volume& v) {
-  if (s.tf.units == "HU" && v.units != "HU")
+  if (s.tf.units == "HU" && v.units != "HU") {
+    // Why the values are not HU depends on where they came from; say it for the source actually given.
+    std::string why;
+    if (v.format == "NIfTI") why = "NIfTI has no intensity unit";
+    else if (v.format == "DICOM")
+      why = "a DICOM " + (v.modality.empty() ? std::string("series") : v.modality + " series") +
+            " whose RescaleSlope/Intercept give no Hounsfield units; only CT values are HU";
+    else if (v.format == "phantom") why = "this phantom's values have no physical unit";
+    else why = "its values have no known unit";
     throw InputError(v.source + ": the transfer function" + (s.tf_preset.empty() ? "" : " (preset " + s.tf_preset + ")") +
-                     " is written in HU, but this volume's values are \"" + v.units +
-                     "\" (NIfTI has no intensity unit). State the mapping: volume.mapping = \"linear\" with "
+                     " is written in HU, but this volume's values are \"" + v.units + "\" (" + why +
+                     "). State the mapping: volume.mapping = \"linear\" with "
                      "volume.slope/intercept and volume.units = \"HU\", or volume.mapping = \"hu\" if the stored "
                      "values already are HU, or write the TF in raw units (tf.units = \"raw\").");
+  }
   float lo, hi;
   value_range(v, lo, hi);
   // Cover the TF's own control points too, so window/level shifts never run off the table.

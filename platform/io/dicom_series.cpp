@@ -21,6 +21,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <sstream>
 #include <spdlog/spdlog.h>
@@ -29,6 +30,7 @@
 #include <gdcmImageReader.h>
 #include <gdcmScanner.h>
 #include <gdcmTag.h>
+#include <gdcmTrace.h>
 
 #include "platform/io/dicom_resample.h"
 #include "platform/io/value_mapping.h"
@@ -47,9 +49,11 @@ const gdcm::Tag kOrientation(0x0020, 0x0037);
 const gdcm::Tag kSlope(0x0028, 0x1053);
 const gdcm::Tag kIntercept(0x0028, 0x1052);
 const gdcm::Tag kThickness(0x0018, 0x0050);
+const gdcm::Tag kSeriesDescription(0x0008, 0x103e);
+const gdcm::Tag kSeriesNumber(0x0020, 0x0011);
 // The tags the scan reads, in the order the child sends their values; the identity tags only on request.
 const gdcm::Tag kScanTags[] = {kSeriesUid, kModality, kRows, kCols, kPixelSpacing, kPosition, kOrientation,
-                               kSlope, kIntercept, kThickness};
+                               kSlope, kIntercept, kThickness, kSeriesDescription, kSeriesNumber};
 constexpr std::size_t kScanTagCount = sizeof(kScanTags) / sizeof(kScanTags[0]);
 const gdcm::Tag kIdentityTags[] = {gdcm::Tag(0x0010, 0x0010), gdcm::Tag(0x0010, 0x0020), gdcm::Tag(0x0008, 0x0020)};
 constexpr std::size_t kIdentityTagCount = sizeof(kIdentityTags) / sizeof(kIdentityTags[0]);
@@ -89,7 +93,7 @@ std::string join_names(const std::vector<std::string>& files, std::size_t max_li
 
 // The per-file facts the scanner found; a file is an image slice only when all of them are present.
 struct SliceHeader {
-  std::string file, uid, modality;
+  std::string file, uid, modality, description, number;
   std::vector<std::string> identity;  // PatientName, PatientID, StudyDate when asked for
   int rows = 0, cols = 0;
   std::vector<double> spacing, position, orientation;
@@ -113,6 +117,8 @@ bool read_header(const std::string& f, const TagValues& v, SliceHeader& h) {
   if (!slope.empty()) h.slope = slope[0];
   if (!intercept.empty()) h.intercept = intercept[0];
   if (!thickness.empty()) h.thickness = thickness[0];
+  h.description = trimmed(v[10].c_str());
+  h.number = trimmed(v[11].c_str());
   for (std::size_t i = kScanTagCount; i < v.size(); ++i) h.identity.push_back(trimmed(v[i].c_str()));
   return !h.uid.empty() && h.rows > 0 && h.cols > 0 && h.spacing.size() == 2 && h.position.size() == 3 &&
          h.orientation.size() == 6;
@@ -181,7 +187,17 @@ void to_float(const char* buffer, std::size_t n, double slope, double intercept,
 std::vector<float> read_pixels(const SliceHeader& h, const ValueMapping& m) {
   gdcm::ImageReader reader;
   reader.SetFileName(h.file.c_str());
-  if (!reader.Read()) throw InputError(h.file + ": GDCM cannot decode the image (corrupt or unsupported encoding)");
+  // GDCM reads a file cut short inside its pixel data without failing: it warns "Incomplete Pixel Data" and
+  // GetBuffer then returns the declared length, the missing part made up. Its warnings are caught here (this runs
+  // in the decoder child, alone) so that such a slice refuses the series instead of being silently filled.
+  std::ostringstream warnings;
+  gdcm::Trace::SetWarningStream(warnings);
+  const bool read = reader.Read();
+  gdcm::Trace::SetWarningStream(std::cerr);
+  if (!read) throw InputError(h.file + ": GDCM cannot decode the image (corrupt or unsupported encoding)");
+  if (warnings.str().find("Incomplete Pixel Data") != std::string::npos)
+    throw InputError(h.file + ": truncated slice: the file ends inside its pixel data (shorter than " +
+                     std::to_string(h.cols) + "x" + std::to_string(h.rows) + " pixels); the series is refused");
   const gdcm::Image& image = reader.GetImage();
   const unsigned int* dims = image.GetDimensions();
   if (image.GetNumberOfDimensions() == 3 && dims[2] > 1)
@@ -194,6 +210,15 @@ std::vector<float> read_pixels(const SliceHeader& h, const ValueMapping& m) {
     throw InputError(h.file + ": colour images are not supported (" + std::to_string(pf.GetSamplesPerPixel()) +
                      " samples per pixel)");
   std::size_t n = static_cast<std::size_t>(h.cols) * h.rows;
+  // Pixel data whose own length is shorter than the raster (GDCM's raw codec then pads the buffer).
+  if (const gdcm::ByteValue* bv = image.GetDataElement().GetByteValue()) {
+    const std::size_t need_bytes = n * ((pf.GetBitsAllocated() + 7) / 8);
+    if (bv->GetLength() < need_bytes)
+      throw InputError(h.file + ": short slice: its pixel data holds " + std::to_string(bv->GetLength()) +
+                       " bytes, but " + std::to_string(h.cols) + "x" + std::to_string(h.rows) + " pixels of " +
+                       std::to_string(pf.GetBitsAllocated()) + " bits need " + std::to_string(need_bytes) +
+                       "; the series is refused");
+  }
   std::vector<char> buffer(image.GetBufferLength());
   if (!image.GetBuffer(buffer.data())) throw InputError(h.file + ": cannot decode the pixel data");
   auto need = [&](std::size_t bytes) {
@@ -374,9 +399,11 @@ bool dicom_meta_header_complete(const std::string& file, std::string& why) {
   }
 }
 
-Volume load_dicom_series(const std::string& folder, const LoadOptions& options) {
-  std::vector<std::string> all_files = regular_files(folder);
-  if (all_files.empty()) throw InputError(folder + ": empty folder (no DICOM slices)");
+namespace {
+
+// The series of `folder` (a folder, or one file given alone) from the candidate files.
+Volume load_dicom_files(const std::string& folder, const std::vector<std::string>& all_files,
+                        const LoadOptions& options) {
   std::vector<std::string> files, broken;
   for (const auto& f : all_files) {
     std::string why;
@@ -411,18 +438,28 @@ Volume load_dicom_series(const std::string& folder, const LoadOptions& options) 
 
   auto list_series = [&] {
     std::string s;
-    for (const auto& [uid, slices] : series) s += "\n  " + uid + " (" + std::to_string(slices.size()) + " slices)";
+    for (const auto& [uid, slices] : series) {
+      const SliceHeader& h = slices.front();
+      s += "\n  " + uid + " (" + std::to_string(slices.size()) + " slices";
+      if (!h.modality.empty()) s += ", " + h.modality;
+      if (!h.number.empty()) s += ", series " + h.number;
+      if (!h.description.empty()) s += ", \"" + h.description + "\"";
+      s += ")";
+    }
     return s;
   };
+  const std::string how_to_choose =
+      "\nChoose one with volume.series_uid = \"UID\" in the scene, --set volume.series_uid=UID on the command "
+      "line, or --series-uid UID with --describe-volume / --export-volume.";
   const std::vector<SliceHeader>* chosen = nullptr;
   if (!options.series_uid.empty()) {
     auto it = series.find(options.series_uid);
     if (it == series.end())
-      throw InputError(folder + ": no series " + options.series_uid + "; the folder holds:" + list_series());
+      throw InputError(folder + ": no series " + options.series_uid + "; it holds:" + list_series() + how_to_choose);
     chosen = &it->second;
   } else if (series.size() > 1) {
     throw InputError(folder + ": " + std::to_string(series.size()) +
-                     " series in one folder; choose one by its SeriesInstanceUID:" + list_series());
+                     " series in one folder; choose one by its SeriesInstanceUID:" + list_series() + how_to_choose);
   } else {
     chosen = &series.begin()->second;
   }
@@ -469,18 +506,55 @@ Volume load_dicom_series(const std::string& folder, const LoadOptions& options) 
   decode_isolated(folder, slices, mappings, stack, options.decoder_timeout_s);
   Volume v = stack_to_volume(stack, options.max_bytes);
   v.units = units;
+  v.format = "DICOM";
+  v.modality = first.modality;
+  v.series_uid = first.uid;
   if (options.read_patient_identity) v.patient_identity = identity_label(first.identity);
   sanitize_and_report(v);
   return v;
+}
+
+}  // namespace
+
+Volume load_dicom_series(const std::string& folder, const LoadOptions& options) {
+  std::vector<std::string> files = regular_files(folder);
+  if (files.empty()) throw InputError(folder + ": empty folder (no DICOM slices)");
+  return load_dicom_files(folder, files, options);
+}
+
+Volume load_dicom_file(const std::string& file, const LoadOptions& options) {
+  return load_dicom_files(file, {file}, options);
+}
+
+bool looks_like_dicom(const std::string& file) {
+  std::ifstream f(file, std::ios::binary);
+  char b[132] = {};
+  f.read(b, sizeof b);
+  if (f.gcount() == 132 && std::memcmp(b + 128, "DICM", 4) == 0) return true;
+  // No preamble (old ACR-NEMA style or a raw dataset): the first element is group 0002 or 0008.
+  const auto group = std::uint16_t(static_cast<unsigned char>(b[0]) | static_cast<unsigned char>(b[1]) << 8);
+  return f.gcount() >= 8 && (group == 0x0002 || group == 0x0008);
 }
 
 }  // namespace fdvr
 
 #else
 
+#include <cstring>
+#include <fstream>
+
 namespace fdvr {
 Volume load_dicom_series(const std::string& folder, const LoadOptions&) {
   throw InputError(folder + ": focusdvr was built without DICOM support (FOCUSDVR_DICOM=OFF)");
+}
+Volume load_dicom_file(const std::string& file, const LoadOptions&) {
+  throw InputError(file + ": focusdvr was built without DICOM support (FOCUSDVR_DICOM=OFF)");
+}
+bool looks_like_dicom(const std::string& file) {
+  std::ifstream f(file, std::ios::binary);
+  char b[132] = {};
+  f.read(b, sizeof b);
+  return f.gcount() == 132 && std::memcmp(b + 128, "DICM", 4) == 0;
 }
 }  // namespace fdvr
 

@@ -1,4 +1,5 @@
-// Chooses the loader from the path: a folder is a DICOM series, a .nii/.nii.gz/.hdr file is NIfTI.
+// Chooses the loader from the path: a folder is a DICOM series, a .nii/.nii.gz/.hdr file is NIfTI, any other file
+// that starts like DICOM is one DICOM file (a lone slice or a multi-frame object).
 #include <cctype>
 #include <filesystem>
 
@@ -26,7 +27,9 @@ Volume load_volume(const std::string& path, const LoadOptions& options) {
   if (ends_with(lower, ".nii") || ends_with(lower, ".nii.gz") || ends_with(lower, ".hdr") ||
       ends_with(lower, ".hdr.gz"))
     return load_nifti(path, options);
-  throw InputError(path + ": unknown volume format (expected a .nii or .nii.gz file, or a folder of DICOM slices)");
+  if (looks_like_dicom(path)) return load_dicom_file(path, options);
+  throw InputError(path + ": unknown volume format (expected a .nii or .nii.gz file, a DICOM file, or a folder of "
+                   "DICOM slices)");
 }
 
 }  // namespace fdvr

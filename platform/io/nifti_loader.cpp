@@ -178,6 +178,7 @@ Volume load_nifti(const std::string& path, const LoadOptions& options) {
   std::vector<char> data = read_first_volume(*nim, data_file, gzip);
 
   Volume v;
+  v.format = "NIfTI";
   v.source = path;
   v.dims = {nim->nx, nim->ny, nim->nz};
   v.index_to_patient = nifti_affine_lps(*nim, path);

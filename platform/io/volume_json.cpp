@@ -32,6 +32,9 @@ std::string describe_volume_json(const Volume& v) {
       {"value_range", {lo, hi}},
       {"voxel_count", v.voxel_count()},
   };
+  if (!v.format.empty()) j["format"] = v.format;
+  if (!v.modality.empty()) j["modality"] = v.modality;
+  if (!v.series_uid.empty()) j["series_uid"] = v.series_uid;
   return j.dump(2);
 }
 

@@ -58,8 +58,9 @@ TEST(DicomBadInput, TwoSeriesNeedAChoice) {
 
   std::string msg = input_error_message([&] { load_volume(tmp.path().string()); });
   EXPECT_THAT(msg, HasSubstr("2 series"));
-  EXPECT_THAT(msg, HasSubstr(original + " (14 slices)"));
-  EXPECT_THAT(msg, HasSubstr(other + " (14 slices)"));
+  EXPECT_THAT(msg, HasSubstr(original + " (14 slices, CT"));
+  EXPECT_THAT(msg, HasSubstr(other + " (14 slices, CT"));
+  EXPECT_THAT(msg, HasSubstr("volume.series_uid"));  // says how to choose
 
   LoadOptions o;
   o.series_uid = other;
@@ -134,6 +135,49 @@ TEST(DicomPrivacy, PatientIdentityIsReadOnlyWhenAskedFor) {
   const Volume named = load_volume(tmp.path().string(), o);
   EXPECT_EQ(named.patient_identity, "DOE JANE?, ID FDVR-0001, study 2024-03-01");
   EXPECT_TRUE(named.voxels == plain.voxels);
+}
+
+// A slice cut short inside its pixel data (an interrupted copy): GDCM reads it, warns and would pad the rest; the
+// series is refused naming the file.
+TEST(DicomBadInput, TruncatedSliceRefusesTheSeriesNamingTheFile) {
+  SKIP_WITHOUT_SERIES();
+  test::TempDir tmp;
+  test::copy_series(tmp.path().string(), plain_names());
+  const auto size = std::filesystem::file_size(tmp.file("05.dcm"));
+  std::filesystem::resize_file(tmp.file("05.dcm"), size - 200000);
+  std::string msg = input_error_message([&] { load_volume(tmp.path().string()); });
+  EXPECT_THAT(msg, HasSubstr("05.dcm"));
+  EXPECT_THAT(msg, HasSubstr("truncated"));
+}
+
+// Pixel data whose own length is shorter than rows x columns x bytes.
+TEST(DicomBadInput, ShortPixelDataRefusesTheSeriesNamingTheFile) {
+  SKIP_WITHOUT_SERIES();
+  test::TempDir tmp;
+  test::copy_series(tmp.path().string(), plain_names());
+  test::shorten_pixel_data(tmp.file("07.dcm"), 512 * 512);  // half of 512x512 16-bit pixels
+  std::string msg = input_error_message([&] { load_volume(tmp.path().string()); });
+  EXPECT_THAT(msg, HasSubstr("07.dcm"));
+  EXPECT_THAT(msg, HasSubstr("262144 bytes"));
+  EXPECT_THAT(msg, HasSubstr("524288"));
+}
+
+// One file given alone: a one-slice volume whose third spacing is the SliceThickness, at the slice's position,
+// with the same HU as GDCM reads for that file here.
+TEST(DicomSingleFile, ALoneSliceLoads) {
+  SKIP_WITHOUT_SERIES();
+  const std::string file = test::series_files()[4];
+  const Volume v = load_volume(file);
+  const test::TestSlice ref = test::read_slice(file);
+  EXPECT_EQ(v.format, "DICOM");
+  EXPECT_EQ(v.modality, "CT");
+  ASSERT_EQ(v.dims.x, 512);
+  ASSERT_EQ(v.dims.y, 512);
+  ASSERT_EQ(v.dims.z, 1);
+  EXPECT_NEAR(v.spacing().z, 4.0, 1e-4);  // SliceThickness of the GE series
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(v.index_to_patient.t[c], ref.position[c], 1e-3);
+  ASSERT_EQ(ref.hu.size(), v.voxels.size());
+  EXPECT_TRUE(ref.hu == v.voxels);
 }
 
 TEST(DicomBadInput, SizeLimit) {

@@ -70,6 +70,21 @@ void set_series_uid(const std::string& file, const std::string& uid) {
   rewrite(file, [&](gdcm::DataSet& ds) { put_string(ds, gdcm::Tag(0x0020, 0x000e), gdcm::VR::UI, uid, '\0'); });
 }
 
+void set_modality(const std::string& file, const std::string& modality) {
+  rewrite(file, [&](gdcm::DataSet& ds) { put_string(ds, gdcm::Tag(0x0008, 0x0060), gdcm::VR::CS, modality, ' '); });
+}
+
+void shorten_pixel_data(const std::string& file, std::size_t bytes) {
+  rewrite(file, [&](gdcm::DataSet& ds) {
+    gdcm::DataElement de = ds.GetDataElement(gdcm::Tag(0x7fe0, 0x0010));
+    const gdcm::ByteValue* bv = de.GetByteValue();
+    ASSERT_TRUE(bv != nullptr && bv->GetLength() >= bytes);
+    std::string kept(bv->GetPointer(), bytes);
+    de.SetByteValue(kept.data(), static_cast<uint32_t>(kept.size()));
+    ds.Replace(de);
+  });
+}
+
 void set_patient(const std::string& file, const std::string& name, const std::string& id, const std::string& date) {
   rewrite(file, [&](gdcm::DataSet& ds) {
     put_string(ds, gdcm::Tag(0x0010, 0x0010), gdcm::VR::PN, name, ' ');

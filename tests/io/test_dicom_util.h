@@ -1,6 +1,7 @@
 // Helpers for the DICOM tests: copies of the shared series in a temp folder, edited with GDCM.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,9 @@ void set_series_uid(const std::string& file, const std::string& uid);
 void shrink_to(const std::string& file, int cols, int rows);  // also cuts the pixel data to match
 void set_orientation(const std::string& file, const std::string& iop);
 void set_patient(const std::string& file, const std::string& name, const std::string& id, const std::string& date);
+void set_modality(const std::string& file, const std::string& modality);
+// Keeps only the first `bytes` of the pixel data element's value (its length says so: a "short" slice).
+void shorten_pixel_data(const std::string& file, std::size_t bytes);
 std::string read_tag_string(const std::string& file, unsigned short group, unsigned short element);
 
 // One slice as HU (raw * RescaleSlope + RescaleIntercept), read here with GDCM, cols x rows.
