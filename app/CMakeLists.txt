@@ -5,3 +5,4 @@ foreach(part bench study kiosk)  # study before kiosk: the kiosk links it when p
     add_subdirectory(${part})
   endif()
 endforeach()
+include(cli/dicom.cmake)  # focusdvr-dicom needs the kiosk's config reader

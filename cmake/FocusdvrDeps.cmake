@@ -65,3 +65,10 @@ if(FOCUSDVR_TESTS AND NOT GTest_FOUND)
   message(WARNING "GoogleTest not found: tests are off")
   set(FOCUSDVR_TESTS OFF)
 endif()
+
+# The study store and DICOM networking (platform/store, platform/dicomnet): SQLite for the index, DCMTK (dcmnet
+# for the network, dcmdata for instance headers). Found here so that the tests see the same imported targets.
+find_package(SQLite3 QUIET)
+if(FOCUSDVR_DICOM)
+  find_package(DCMTK QUIET CONFIG)
+endif()

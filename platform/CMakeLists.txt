@@ -1,6 +1,10 @@
 add_subdirectory(os)
 add_subdirectory(image)
 add_subdirectory(io)
+if(FOCUSDVR_DICOM AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/store/CMakeLists.txt)
+  add_subdirectory(store)
+endif()
+add_subdirectory(dicomnet)  # at least the config names; the networking itself needs the store
 if(FOCUSDVR_KIOSK AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/display/CMakeLists.txt)
   add_subdirectory(display)
 endif()

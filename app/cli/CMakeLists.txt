@@ -8,3 +8,4 @@ endif()
 if(TARGET nlohmann_json::nlohmann_json)
   target_link_libraries(focusdvr-render PRIVATE nlohmann_json::nlohmann_json)
 endif()
+

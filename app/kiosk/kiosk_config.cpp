@@ -5,6 +5,7 @@
 
 #include "app/scene/toml_reader.h"
 #include "platform/display/kms_select.h"
+#include "platform/dicomnet/transfer_syntaxes.h"
 
 namespace fdvr {
 
@@ -18,6 +19,64 @@ void section(TomlReader& top, const std::string& name, const std::string& origin
     read(r);
     r.finish();
   }
+}
+
+// An array of strings; `fallback` when the key is absent.
+std::vector<std::string> strings(TomlReader& r, const std::string& key, const std::vector<std::string>& fallback) {
+  if (!r.has(key)) return fallback;
+  const toml::array* a = r.array(key);
+  if (!a) r.fail(key, "must be an array of strings");
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    auto v = a->get(i)->value_exact<std::string>();
+    if (!v) r.fail(key, "element " + std::to_string(i) + " must be a string");
+    out.push_back(*v);
+  }
+  return out;
+}
+
+void read_intake(TomlReader& top, const std::string& origin, IntakeConfig& c) {
+  section(top, "store", origin, [&](TomlReader& r) {
+    c.store_folder = r.string("folder", c.store_folder);
+    c.settle_s = r.number("settle_s", c.settle_s, 0.1, 3600);
+    c.quota_mb = r.number("quota_mb", c.quota_mb, 0, 1e9);
+    c.keep_free_mb = r.number("keep_free_mb", c.keep_free_mb, 0, 1e7);
+  });
+  section(top, "dicom", origin, [&](TomlReader& r) {
+    c.listen = r.boolean("listen", c.listen);
+    c.ae_title = r.string("ae_title", c.ae_title);
+    if (!dicomnet::valid_ae_title(c.ae_title))
+      r.fail("ae_title", "\"" + c.ae_title + "\" is not an AE title (1 to 16 printable characters, no backslash)");
+    c.port = r.integer("port", c.port, 1, 65535);
+    c.allowed_calling_aes = strings(r, "allowed_calling_aes", c.allowed_calling_aes);
+    for (const std::string& a : c.allowed_calling_aes)
+      if (a != "*" && !dicomnet::valid_ae_title(a))
+        r.fail("allowed_calling_aes", "\"" + a + "\" is not an AE title (or \"*\" for any)");
+    c.transfer_syntaxes = strings(r, "transfer_syntaxes", dicomnet::default_transfer_syntaxes());
+    if (c.transfer_syntaxes.empty()) r.fail("transfer_syntaxes", "must name at least one transfer syntax");
+    for (const std::string& t : c.transfer_syntaxes)
+      if (dicomnet::transfer_syntax_uid(t).empty()) {
+        std::string known;
+        for (const auto& n : dicomnet::transfer_syntax_names()) known += (known.empty() ? "" : ", ") + std::string(n.name);
+        r.fail("transfer_syntaxes", "unknown transfer syntax \"" + t + "\" (known: " + known + ")");
+      }
+    c.timeout_s = r.number("timeout_s", c.timeout_s, 1, 3600);
+    if (c.listen && c.allowed_calling_aes.empty())
+      r.fail("allowed_calling_aes", "is empty, so dicom.listen = true would refuse every sender: list the PACS's AE "
+                                    "titles (or \"*\" for any)");
+  });
+  section(top, "pacs", origin, [&](TomlReader& r) {
+    c.pacs_ae_title = r.string("ae_title", c.pacs_ae_title);
+    if (!c.pacs_ae_title.empty() && !dicomnet::valid_ae_title(c.pacs_ae_title))
+      r.fail("ae_title", "\"" + c.pacs_ae_title + "\" is not an AE title");
+    c.pacs_host = r.string("host", c.pacs_host);
+    if (c.pacs_host.empty()) r.fail("host", "must not be empty");
+    c.pacs_port = r.integer("port", c.pacs_port, 1, 65535);
+  });
+  section(top, "import", origin, [&](TomlReader& r) { c.watch_folder = r.string("watch_folder", c.watch_folder); });
+  if (c.transfer_syntaxes.empty()) c.transfer_syntaxes = dicomnet::default_transfer_syntaxes();
+  if (c.listen && c.store_folder.empty())
+    throw InputError(origin + ": dicom.listen = true needs store.folder (where received studies are kept)");
 }
 
 }  // namespace
@@ -84,6 +143,7 @@ KioskConfig parse_kiosk_config(const std::string& text, const std::string& origi
   });
   section(top, "output", origin, [&](TomlReader& r) { c.snapshot_dir = r.string("snapshot_dir", c.snapshot_dir); });
   section(top, "privacy", origin, [&](TomlReader& r) { c.show_patient = r.boolean("show_patient", c.show_patient); });
+  read_intake(top, origin, c.intake);
   top.finish();
   return c;
 }

@@ -3,10 +3,34 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "platform/display/display.h"
 
 namespace fdvr {
+
+// Where studies come from (config/kiosk/kiosk.toml [store], [dicom], [pacs], [import]); used by the kiosk and by
+// focusdvr-dicom. The networking itself is platform/dicomnet, the store platform/store.
+struct IntakeConfig {
+  // [store]
+  std::string store_folder;        // the study store; "" = no store (no intake)
+  double settle_s = 10;            // a series is ready this long after its last instance
+  double quota_mb = 0;             // 0 = no quota
+  double keep_free_mb = 64;        // refuse (after purging) what would leave less free on the disk
+  // [dicom]: our storage SCP
+  bool listen = false;             // run the SCP (the kiosk; focusdvr-dicom listen runs it regardless)
+  std::string ae_title = "FOCUSDVR";
+  int port = 11112;
+  std::vector<std::string> allowed_calling_aes;  // "*" = any; empty = none
+  std::vector<std::string> transfer_syntaxes;    // names; empty in the file = the default (all lossless)
+  double timeout_s = 30;
+  // [pacs]: the archive to query and retrieve from
+  std::string pacs_ae_title;       // "" = none configured
+  std::string pacs_host = "127.0.0.1";
+  int pacs_port = 104;
+  // [import]
+  std::string watch_folder;        // an inotify-watched drop folder; "" = none
+};
 
 struct KioskConfig {
   std::string origin = "<defaults>";
@@ -44,6 +68,7 @@ struct KioskConfig {
   // [privacy]
   bool show_patient = false;      // read the DICOM patient name/ID/study date and show them on the HUD (never
                                   // logged; never in study mode, whose reading is blinded)
+  IntakeConfig intake;
 };
 
 KioskConfig parse_kiosk_config(const std::string& toml_text, const std::string& origin);

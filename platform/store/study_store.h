@@ -137,4 +137,9 @@ class StudyStore {
   virtual const StoreConfig& config() const = 0;
 };
 
+// Parses a ready series once (the DICOM loader: scan, decode, resample) and keeps the result as the series' cache,
+// which load_series then reads instead of the slices. Meant for StudyStore::on_ready, i.e. at arrival. Logs and
+// returns false when the series does not load (it is then loaded from its files at open, with the message).
+bool parse_once(StudyStore& store, const SeriesInfo& series);
+
 }  // namespace fdvr::store
