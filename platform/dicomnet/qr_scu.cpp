@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <spdlog/spdlog.h>
 
+#include "platform/dicomnet/dcmtk_log.h"
 #include "platform/error.h"
 #include "platform/store/instance_header.h"
 
@@ -86,6 +87,7 @@ OFList<OFString> uncompressed() {
 }
 
 void connect(Scu& scu, const Peer& p, const char* what) {
+  quiet_dcmtk_logs();
   OFCondition c = scu.initNetwork();
   if (c.good()) c = scu.negotiateAssociation();
   if (c.bad())

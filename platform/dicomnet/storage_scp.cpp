@@ -17,6 +17,7 @@
 #include <spdlog/spdlog.h>
 #include <thread>
 
+#include "platform/dicomnet/dcmtk_log.h"
 #include "platform/error.h"
 #include "platform/store/instance_header.h"
 
@@ -143,6 +144,7 @@ StorageScp::StorageScp(ScpConfig config, store::StudyStore& store, bool parse_wh
 StorageScp::~StorageScp() { stop(); }
 
 void StorageScp::start() {
+  quiet_dcmtk_logs();
   Impl& m = *impl_;
   if (m.scp) return;
   for (const std::string& name : m.cfg.transfer_syntaxes)

@@ -500,7 +500,7 @@ class SqliteStudyStore final : public StudyStore {
   }
 
   // Frees room for `need` more bytes under the quota and the free-space floor by deleting the least recently
-  // viewed studies (never viewed: oldest arrival first), never an open one nor `keep` (the one receiving).
+  // used studies (viewed, else arrived), never an open one nor `keep` (the one receiving).
   bool make_room_locked(std::uint64_t need, const std::string& keep) {
     for (;;) {
       const std::uint64_t total = total_bytes_locked();
@@ -514,8 +514,10 @@ class SqliteStudyStore final : public StudyStore {
       if (!over_quota && !low_disk) return true;
       std::string victim;
       {
-        Stmt q(*sql_, R"(SELECT s.study_uid, s.open_pid FROM studies s ORDER BY s.last_viewed,
-            (SELECT COALESCE(MAX(r.last_arrival), 0) FROM series r WHERE r.study_uid = s.study_uid))");
+        // Recency of use: the last view, or the arrival for a study never viewed (a study that just came in is
+        // likely the next one read, so it is not the first to go).
+        Stmt q(*sql_, R"(SELECT s.study_uid, s.open_pid FROM studies s ORDER BY MAX(s.last_viewed,
+            (SELECT COALESCE(MAX(r.last_arrival), 0) FROM series r WHERE r.study_uid = s.study_uid)))");
         while (q.step()) {
           const std::string uid = q.text(0);
           if (uid == keep || pid_alive(q.integer(1))) continue;
@@ -551,7 +553,7 @@ class SqliteStudyStore final : public StudyStore {
     const std::string tmp = cfg_.root + "/incoming/" + std::to_string(rng()) + ".part";
     if (!write_file_synced(tmp, bytes, n)) {
       spdlog::error("store {}: writing an instance failed ({}): refused", cfg_.root, std::strerror(errno));
-      return errno == ENOSPC || errno == EDQUOT ? AddResult::OutOfResources : AddResult::OutOfResources;
+      return AddResult::OutOfResources;  // ENOSPC, EDQUOT or an I/O error: the sender may retry later
     }
     const std::string dir = series_dir(m.study_uid, m.series_uid);
     const std::string rel = "studies/" + m.study_uid + "/" + m.series_uid + "/" + m.sop_instance_uid + ".dcm";
