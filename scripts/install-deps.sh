@@ -20,6 +20,9 @@ packages=(
   libhidapi-dev libevdev-dev libusb-1.0-0-dev libgpiod-dev
   # study mode
   libsqlite3-dev libboost-math-dev gnuplot-nox
+  # DICOM networking and the study store (DCMTK dcmnet); peers in its tests: the Orthanc PACS, DCMTK's tools
+  # (storescu, findscu, echoscu, dcmmkdir), pydicom to generate multi-frame and mosaic objects
+  libdcmtk-dev dcmtk orthanc python3-pydicom
   # hardening: libFuzzer harnesses (clang's -fsanitize=fuzzer runtime, OpenMP for clang)
   clang libclang-rt-14-dev libomp-dev
 )

@@ -5,7 +5,7 @@ if(NOT TARGET focusdvr_dicomnet)
 endif()
 set(util ../io/test_dicom_util.cpp ../io/test_io_util.cpp)
 focusdvr_add_test(test_store test_store.cpp ${util})
-focusdvr_add_test(test_dicomnet test_dicomnet.cpp peers.cpp ../kiosk/child_process.cpp ${util})
+focusdvr_add_test(test_dicomnet test_dicomnet.cpp test_import.cpp peers.cpp ../kiosk/child_process.cpp ${util})
 foreach(t test_store test_dicomnet)
   target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../io ${CMAKE_CURRENT_SOURCE_DIR}/../kiosk
                                           ${CMAKE_SOURCE_DIR})

@@ -105,14 +105,19 @@ const Volume& reference() {
   return v;
 }
 
+// Every slice of the shared series is in the store with the same pixels (HU) and position: a cheap check per
+// instance (the loader's reading of a folder is tested in test_io; one test here also compares whole volumes).
 void expect_complete_series(store::StudyStore& s) {
   auto info = s.series_by_uid(series_uid());
   ASSERT_TRUE(info.has_value());
   EXPECT_EQ(info->instance_count, 28);
-  LoadOptions o;
-  const Volume v = s.load_series(series_uid(), o);
-  ASSERT_EQ(v.voxel_count(), reference().voxel_count());
-  EXPECT_TRUE(v.voxels == reference().voxels);
+  for (const std::string& f : test::series_files()) {
+    const std::string stored = info->folder + "/" + store::meta_from_file(f).sop_instance_uid + ".dcm";
+    ASSERT_TRUE(fs::exists(stored)) << f;
+    const test::TestSlice a = test::read_slice(f), b = test::read_slice(stored);
+    EXPECT_TRUE(a.hu == b.hu) << f;
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(a.position[k], b.position[k]);
+  }
 }
 
 TEST_F(WithOrthanc, OrthancPushesTheSeriesToOurScp) {
@@ -128,6 +133,9 @@ TEST_F(WithOrthanc, OrthancPushesTheSeriesToOurScp) {
   EXPECT_EQ(s->series_by_uid(series_uid())->state, store::SeriesState::Receiving);  // until the settle time
   EXPECT_TRUE(s->mark_ready(series_uid()));
   expect_complete_series(*s);
+  const Volume v = s->load_series(series_uid(), {});  // and as a volume, voxel for voxel
+  ASSERT_EQ(v.voxel_count(), reference().voxel_count());
+  EXPECT_TRUE(v.voxels == reference().voxels);
 }
 
 TEST_F(WithOrthanc, FindAtStudyAndSeriesLevelThenMoveToOurScp) {
