@@ -42,6 +42,7 @@ std::string case_scene_text(const study::Case& c, const std::string& study_path,
 }
 
 constexpr const char* kOwnControls[] = {"study.show", "study.pointer_u", "study.pointer_v", "study.click",
+                                        "study.screen_x", "study.screen_y", "study.tap",
                                         "study.author.select", "study.author.mark", "study.author.clear",
                                         "study.author.circle", "study.author.trial", "study.author.new",
                                         "study.author.update", "study.author.delete"};
@@ -161,6 +162,21 @@ bool StudyMode::intercept(const ControlEvent& e) {
     double& p = n == "study.pointer_u" ? pointer_u_ : pointer_v_;
     p = std::clamp(e.change == ControlChange::Relative ? p + e.value : e.value, 0.0, 1.0);
     dirty_ = true;
+    return true;
+  }
+  if (n == "study.screen_x" || n == "study.screen_y") {
+    double& p = n == "study.screen_x" ? screen_x_ : screen_y_;
+    p = std::clamp(e.change == ControlChange::Relative ? p + e.value : e.value, 0.0, 1.0);
+    return true;
+  }
+  if (n == "study.tap") {  // a left press (mouse or touch) at (screen_x, screen_y) of the window, as it came
+    if (!pressed(e) || fb_w_ <= 0 || fb_h_ <= 0) return true;
+    UiEvent u{UiEvent::ButtonDown};
+    u.key = 0;
+    u.x = screen_x_ * fb_w_;
+    u.y = screen_y_ * fb_h_;
+    u.time_ns = e.time_ns;
+    on_ui_event(u, fb_w_, fb_h_);
     return true;
   }
   if (stage_ == Stage::Author) {
@@ -286,6 +302,8 @@ bool StudyMode::needs_redraw(std::int64_t now_ns) const {
 }
 
 void StudyMode::draw(int w, int h, std::int64_t now_ns) {
+  fb_w_ = w;
+  fb_h_ = h;
   draw_study_screen(screen(w, h, now_ns), w, h);
   dirty_ = false;
   last_draw_ns_ = now_ns;

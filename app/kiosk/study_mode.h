@@ -16,6 +16,8 @@
 //   study.show (trigger)                 show the image (question screen)
 //   study.pointer_u, study.pointer_v     crosshair position, 0..1 of the image (set or add)
 //   study.click (trigger)                click at the crosshair (marking; author mode: same as author.mark)
+//   study.screen_x, study.screen_y       a window point, 0..1 of the framebuffer (set or add)
+//   study.tap (trigger)                  a left mouse press / touch there, exactly as one from the display
 //   study.author.select                  select case i (set) or step (add); loads its scene
 //   study.author.mark (trigger)          the expert's mark at the crosshair     study.author.clear: no mark
 //   study.author.circle                  tolerance circle diameter, mm (set or add)
@@ -122,6 +124,8 @@ class StudyMode {
   bool show_pending_ = false;
   double pointer_u_ = 0.5, pointer_v_ = 0.5;
   bool pointer_seen_ = false;     // a mouse/touch position is known
+  double screen_x_ = 0.5, screen_y_ = 0.5;  // study.tap's window point
+  int fb_w_ = 0, fb_h_ = 0;       // the framebuffer of the last draw (study.tap)
   std::map<std::string, double> baseline_;  // interactive controls' last logged values
   bool baseline_valid_ = false;
   mutable bool dirty_ = true;
