@@ -80,7 +80,7 @@ if(FDVR_SYSTEMD_FOUND)
 endif()
 # Reader study mode (study_*.cpp) when the study library is built (app/CMakeLists.txt adds it first).
 if(TARGET focusdvr_study)
-  target_sources(focusdvr PRIVATE study_mode.cpp study_screen.cpp study_pick.cpp study_scene_toml.cpp)
+  target_sources(focusdvr PRIVATE study_mode.cpp study_screen.cpp study_layout.cpp study_pick.cpp study_scene_toml.cpp)
   target_link_libraries(focusdvr PRIVATE focusdvr_study)
   target_compile_definitions(focusdvr PRIVATE FOCUSDVR_HAVE_STUDY=1)
 endif()

@@ -187,7 +187,7 @@ bool StudyMode::intercept(const ControlEvent& e) {
     return false;  // the author has the whole kiosk
   }
   if (n == "study.yes" || n == "study.no" || n == "study.next" || n == "study.show" || n == "study.click") {
-    if (pressed(e)) press(n.substr(6), e.time_ns);
+    if (pressed(e) && accepts(e.time_ns, false, n)) press(n.substr(6), e.time_ns);
     return true;
   }
   if (n.rfind("study.", 0) == 0) return true;  // author controls outside author mode: nothing to do
@@ -302,17 +302,58 @@ bool StudyMode::needs_redraw(std::int64_t now_ns) const {
 }
 
 void StudyMode::draw(int w, int h, std::int64_t now_ns) {
+  draw_study_screen(screen(w, h, now_ns), w, h);
+  mark_drawn(w, h, now_ns);
+}
+
+void StudyMode::mark_drawn(int w, int h, std::int64_t now_ns) {
   fb_w_ = w;
   fb_h_ = h;
-  draw_study_screen(screen(w, h, now_ns), w, h);
   dirty_ = false;
   last_draw_ns_ = now_ns;
+  const std::string key = screen_key();
+  if (key != drawn_key_) {
+    drawn_key_ = key;
+    drawn_since_ns_ = now_ns;
+  }
 }
+
+std::string StudyMode::screen_key() const {
+  // What a press means: the stage, the phase and the case (with its place in the order, for a study that
+  // shows one case twice). Messages, the clock bar and the crosshair change nothing a press means.
+  std::string k = std::to_string(int(stage_));
+  if (stage_ == Stage::Session && session_) {
+    k += "/" + std::to_string(int(session_->phase())) + "/" + std::to_string(session_->cases_done());
+    if (const study::Case* c = session_->current_case()) k += "/" + c->id;
+  }
+  return k;
+}
+
+bool StudyMode::accepts(std::int64_t t_ns, bool pointer, const std::string& what) const {
+  if (stage_ == Stage::Author) return true;
+  std::string why;
+  if (screen_key() != drawn_key_) why = "its screen was not on display yet";
+  else if (t_ns < drawn_since_ns_) why = "it came before its screen was on display";
+  else if (pointer && t_ns < drawn_since_ns_ + std::int64_t(kPointerGuardS * 1e9))
+    why = "it came within " + std::to_string(int(kPointerGuardS * 1000)) + " ms of a screen change (double-click guard)";
+  if (why.empty()) return true;
+  spdlog::info("study: ignored {} at {:.3f} s: {}", what, double(t_ns) * 1e-9, why);
+  return false;
+}
+
+StudyLayout StudyMode::layout(int w, int h) const { return study_layout(w, h, study_.image_aspect); }
 
 StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
   StudyScreen s;
-  const float W = float(w), H = float(h);
-  auto px = [&](const study::ScreenPoint& p) { return std::array<float, 2>{float(p.u) * W, float(p.v) * H}; };
+  s.layout = layout(w, h);
+  const StudyLayout& L = s.layout;
+  auto px = [&](const study::ScreenPoint& p) {
+    std::array<float, 2> q;
+    image_to_pixel(L, p.u, p.v, &q[0], &q[1]);
+    return q;
+  };
+  auto pointer_px = [&] { return px({pointer_u_, pointer_v_}); };
+  auto button = [&](ButtonSlot slot, const char* id, const char* label) { return slot_button(L, slot, id, label); };
   if (now_ns < message_until_ns_) s.footer = message_;
 
   if (stage_ == Stage::Author) {
@@ -332,7 +373,7 @@ StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
       s.crosshair = p;
       if (mark_mm_per_px_ > 0) s.circle = std::array<float, 3>{p[0], p[1], float(0.5 * circle_mm_ / mark_mm_per_px_)};
     } else if (marking_) {
-      s.crosshair = std::array<float, 2>{float(pointer_u_) * W, float(pointer_v_) * H};
+      s.crosshair = pointer_px();
     }
     if (c && c->arrow) s.arrow = std::array<float, 4>{px(c->arrow->from)[0], px(c->arrow->from)[1], px(c->arrow->to)[0], px(c->arrow->to)[1]};
     return s;
@@ -340,7 +381,7 @@ StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
   if (stage_ == Stage::ReaderId) {
     s.title = "Reader study: " + study_.name;
     s.body = "Please type your reader ID (a pseudonym, not your name) and press Enter.\n\n" + reader_typed_ + "_";
-    s.buttons = bottom_buttons({{"next", "Start"}}, w, h);
+    s.buttons = {button(ButtonSlot::Centre, "next", "Start")};
     return s;
   }
   if (!session_) return s;
@@ -353,7 +394,7 @@ StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
       s.title = progress;
       s.body = c ? c->primary_question : "";
       if (show_pending_ || !view_ready_) s.body += "\n\n(preparing the image...)";
-      s.buttons = bottom_buttons({{"show", "Show image"}}, w, h);
+      s.buttons = {button(ButtonSlot::Centre, "show", "Show image")};
       s.footer = s.footer.empty() ? "Space / Enter / Next: show the image. The clock starts then." : s.footer;
       break;
     case Phase::Viewing:
@@ -362,11 +403,11 @@ StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
       const bool marking = session_->phase() == Phase::Marking;
       s.banner = marking ? c->secondary_question : c->primary_question;
       if (marking) {
-        s.buttons = bottom_buttons({{"no", "No (N)"}}, w, h);
-        s.crosshair = std::array<float, 2>{float(pointer_u_) * W, float(pointer_v_) * H};
+        s.buttons = {button(ButtonSlot::Right, "no", "No (N)")};  // where No was: never where Yes was
+        s.crosshair = pointer_px();
         if (s.footer.empty()) s.footer = "Click or tap the point (arrows move the crosshair, Enter clicks). N: change to no.";
       } else {
-        s.buttons = bottom_buttons({{"yes", "Yes (Y)"}, {"no", "No (N)"}}, w, h);
+        s.buttons = {button(ButtonSlot::Left, "yes", "Yes (Y)"), button(ButtonSlot::Right, "no", "No (N)")};
         if (s.footer.empty() && c->trial == study::TrialType::Interactive)
           s.footer = "Interactive: focus F/V or the knob, aperture A/Z, material [ ] and its blur B or the knobs";
       }
@@ -377,7 +418,7 @@ StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
     case Phase::Rest:
       s.title = progress;
       s.body = "Rest. Continue when you are ready.";
-      s.buttons = bottom_buttons({{"next", "Continue"}}, w, h);
+      s.buttons = {button(ButtonSlot::Centre, "next", "Continue")};
       break;
     case Phase::Finished:
       s.body = "Thank you. All " + std::to_string(session_->cases_total()) + " cases are done.";
@@ -390,10 +431,14 @@ StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
 bool StudyMode::on_ui_event(const UiEvent& u, int w, int h) {
   const bool down = u.type == UiEvent::KeyDown, key = down || u.type == UiEvent::KeyRepeat;
   const bool ctrl = u.mods & keys::ModControl, shift = u.mods & keys::ModShift;
+  bool in_image = false;  // the pointer is over the case image (study_layout.h): only there it marks
   if (u.type == UiEvent::PointerMove || u.type == UiEvent::ButtonDown) {
     if (w > 0 && h > 0) {
-      pointer_u_ = std::clamp(u.x / w, 0.0, 1.0);
-      pointer_v_ = std::clamp(u.y / h, 0.0, 1.0);
+      double iu, iv;
+      pixel_to_image(layout(w, h), u.x, u.y, &iu, &iv);
+      in_image = iu >= 0 && iu <= 1 && iv >= 0 && iv <= 1;
+      pointer_u_ = std::clamp(iu, 0.0, 1.0);
+      pointer_v_ = std::clamp(iv, 0.0, 1.0);
       pointer_seen_ = true;
     }
   }
@@ -466,17 +511,26 @@ bool StudyMode::on_ui_event(const UiEvent& u, int w, int h) {
   }
   if (u.type == UiEvent::ButtonDown) {
     if (u.key == 2) return false;  // middle click: pick-to-focus (interactive trials; refused otherwise)
+    if (u.key != 0) return true;
     for (const StudyButton& b : screen(w, h, u.time_ns).buttons)
-      if (b.contains(u.x, u.y)) return press(b.id, u.time_ns), true;
-    if (ph == Phase::Marking && u.key == 0) click_at(pointer_u_, pointer_v_, u.time_ns);
+      if (b.contains(u.x, u.y)) {
+        if (accepts(u.time_ns, true, "the " + b.id + " button")) press(b.id, u.time_ns);
+        return true;
+      }
+    if (ph == Phase::Marking && in_image && accepts(u.time_ns, true, "a marking click"))
+      click_at(pointer_u_, pointer_v_, u.time_ns);
     return true;
   }
   if (u.type == UiEvent::ButtonUp || u.type == UiEvent::Scroll) return true;
   if (!key) return u.type == UiEvent::KeyUp;
   if (u.key == keys::Escape) return false;  // the kiosk quits; the session resumes next time
-  if (down && u.key == 'Y') return press("yes", u.time_ns), true;
-  if (down && u.key == 'N') return press("no", u.time_ns), true;
-  if (down && (u.key == keys::Space || u.key == keys::Enter)) return press(ph == Phase::Marking ? "click" : "next", u.time_ns), true;
+  auto key_press = [&](const char* what) {
+    if (accepts(u.time_ns, false, std::string("key ") + what)) press(what, u.time_ns);
+    return true;
+  };
+  if (down && u.key == 'Y') return key_press("yes");
+  if (down && u.key == 'N') return key_press("no");
+  if (down && (u.key == keys::Space || u.key == keys::Enter)) return key_press(ph == Phase::Marking ? "click" : "next");
   if (ph == Phase::Marking) {
     const double step = shift ? 0.05 : 0.01;
     switch (u.key) {

@@ -88,6 +88,14 @@ class StudyMode {
   double seconds_until_due(std::int64_t now_ns) const;
   bool needs_redraw(std::int64_t now_ns) const;
   void draw(int w, int h, std::int64_t now_ns);
+  // What draw() records without drawing (tests): the screen on display since `now_ns`, unless unchanged.
+  void mark_drawn(int w, int h, std::int64_t now_ns);
+  // Where the study's screens put the image (at the study's image_aspect), the bands and the buttons.
+  StudyLayout layout(int w, int h) const;
+
+  // Pointer presses (mouse, touch) within this long after a screen change are ignored: the second click of
+  // a double-click belongs to the screen before.
+  static constexpr double kPointerGuardS = 0.5;
 
   bool hud_allowed() const { return opt_.author; }
   bool session_finished() const;
@@ -100,6 +108,9 @@ class StudyMode {
   void press(const std::string& what, std::int64_t ns);  // show / yes / no / next / click
   void click_at(double u, double v, std::int64_t ns);
   const study::Case* shown_case() const;
+  // A press is taken only for the screen on display when it happened (study_layout.h explains the guard).
+  std::string screen_key() const;
+  bool accepts(std::int64_t t_ns, bool pointer, const std::string& what) const;
   void note(const std::string& message, std::int64_t ns);
   // Author mode.
   void author_action(const ControlEvent& e);
@@ -126,6 +137,8 @@ class StudyMode {
   bool pointer_seen_ = false;     // a mouse/touch position is known
   double screen_x_ = 0.5, screen_y_ = 0.5;  // study.tap's window point
   int fb_w_ = 0, fb_h_ = 0;       // the framebuffer of the last draw (study.tap)
+  std::string drawn_key_;         // screen_key() of the screen on display ...
+  std::int64_t drawn_since_ns_ = 0;  // ... since then
   std::map<std::string, double> baseline_;  // interactive controls' last logged values
   bool baseline_valid_ = false;
   mutable bool dirty_ = true;

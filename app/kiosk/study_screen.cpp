@@ -9,23 +9,6 @@
 
 namespace fdvr {
 
-float study_em(int w, int h) { return std::clamp(std::min(h / 16.f, w / 24.f), 12.f, 72.f); }
-
-std::vector<StudyButton> bottom_buttons(const std::vector<std::pair<std::string, std::string>>& items, int w, int h) {
-  std::vector<StudyButton> out;
-  if (items.empty()) return out;
-  const float em = study_em(w, h), gap = em * 0.6f, bh = em * 2.2f;
-  const float bw = std::min(em * 9.f, (float(w) - gap * float(items.size() + 1)) / float(items.size()));
-  const float total = bw * float(items.size()) + gap * float(items.size() - 1);
-  float x = 0.5f * (float(w) - total);
-  const float y1 = float(h) - em * 1.6f, y0 = y1 - bh;
-  for (const auto& [id, label] : items) {
-    out.push_back({id, label, x, y0, x + bw, y1});
-    x += bw + gap;
-  }
-  return out;
-}
-
 namespace {
 
 void centred_text(ImDrawList* dl, float size, float cx, float y, float wrap, ImU32 col, const std::string& s) {
@@ -62,10 +45,21 @@ void draw_study_screen(const StudyScreen& s, int w, int h) {
   ImGui_ImplOpenGL3_NewFrame();
   ImGui::NewFrame();
   ImDrawList* dl = ImGui::GetForegroundDrawList();
-  const float em = study_em(w, h), W = float(w), H = float(h);
+  const StudyLayout& L = s.layout;
+  const float em = L.em, W = float(w), H = float(h);
   const ImU32 white = IM_COL32(245, 245, 245, 255), dim = IM_COL32(180, 180, 190, 255);
 
-  if (s.hide_image) dl->AddRectFilled(ImVec2(0, 0), ImVec2(W, H), IM_COL32(18, 20, 26, 255));
+  if (s.hide_image) {
+    dl->AddRectFilled(ImVec2(0, 0), ImVec2(W, H), IM_COL32(18, 20, 26, 255));
+  } else {
+    // The bands around the image are solid, so their text is legible whatever the image shows; the image
+    // itself is covered by nothing but the study's marks (arrow, crosshair, circle).
+    const ImU32 band = IM_COL32(18, 20, 26, 255);
+    dl->AddRectFilled(ImVec2(0, 0), ImVec2(W, L.image.y0), band);
+    dl->AddRectFilled(ImVec2(0, L.image.y1), ImVec2(W, H), band);
+    dl->AddRectFilled(ImVec2(0, L.image.y0), ImVec2(L.image.x0, L.image.y1), band);
+    dl->AddRectFilled(ImVec2(L.image.x1, L.image.y0), ImVec2(W, L.image.y1), band);
+  }
   if (s.arrow) {
     const auto& a = *s.arrow;
     const ImVec2 from(a[0], a[1]), to(a[2], a[3]);
@@ -91,14 +85,11 @@ void draw_study_screen(const StudyScreen& s, int w, int h) {
       dl->AddLine(ImVec2(x, y + gap), ImVec2(x, y + r), col, t);
     }
   }
-  if (!s.banner.empty()) {
-    dl->AddRectFilled(ImVec2(0, 0), ImVec2(W, em * 2.6f), IM_COL32(0, 0, 0, 170));
-    centred_text(dl, em * 0.9f, 0.5f * W, em * 0.3f, W - em, white, s.banner);
-  }
-  if (!s.title.empty()) centred_text(dl, em * 0.8f, 0.5f * W, s.banner.empty() ? em * 0.5f : em * 2.7f, W - em, dim, s.title);
+  if (!s.banner.empty()) centred_text(dl, em * 0.9f, 0.5f * W, L.top.y0 + em * 0.3f, W - em, white, s.banner);
+  if (!s.title.empty() && s.banner.empty()) centred_text(dl, em * 0.8f, 0.5f * W, em * 0.5f, W - em, dim, s.title);
   if (!s.body.empty()) centred_text(dl, em, 0.5f * W, H * 0.28f, std::min(W - 2 * em, em * 28.f), white, s.body);
   if (s.time_left_fraction >= 0) {
-    const float y = H - em * 0.45f, x0 = em, x1 = W - em;  // below the footer line
+    const float y = L.clock_y, x0 = em, x1 = W - em;  // between the buttons and the key help
     dl->AddRectFilled(ImVec2(x0, y), ImVec2(x1, y + em * 0.3f), IM_COL32(60, 60, 60, 200));
     dl->AddRectFilled(ImVec2(x0, y), ImVec2(x0 + float(std::clamp(s.time_left_fraction, 0.0, 1.0)) * (x1 - x0), y + em * 0.3f),
                       IM_COL32(90, 160, 255, 230));
@@ -108,7 +99,7 @@ void draw_study_screen(const StudyScreen& s, int w, int h) {
     dl->AddRect(ImVec2(b.x0, b.y0), ImVec2(b.x1, b.y1), IM_COL32(150, 190, 255, 255), em * 0.3f, 0, 2.f);
     centred_text(dl, em, 0.5f * (b.x0 + b.x1), 0.5f * (b.y0 + b.y1) - 0.55f * em, b.x1 - b.x0, white, b.label);
   }
-  if (!s.footer.empty()) centred_text(dl, em * 0.55f, 0.5f * W, H - em * 1.3f, W - em, dim, s.footer);
+  if (!s.footer.empty()) centred_text(dl, em * 0.55f, 0.5f * W, L.footer_y, W - em, dim, s.footer);
   ImGui::Render();
   glViewport(0, 0, w, h);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());

@@ -9,20 +9,16 @@
 #include <string>
 #include <vector>
 
+#include "study_layout.h"
+
 namespace fdvr {
 
-struct StudyButton {
-  std::string id;     // "show", "yes", "no", "next"
-  std::string label;
-  float x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // framebuffer pixels
-  bool contains(double x, double y) const { return x >= x0 && x <= x1 && y >= y0 && y <= y1; }
-};
-
 struct StudyScreen {
+  StudyLayout layout;       // where the image, the bands and the buttons are (study_layout.h)
   bool hide_image = true;   // question, rest, reader ID and end screens: nothing of the case is seen
   std::string title;        // top line ("Case 3 of 35")
   std::string body;         // centred, wrapped (the question on the hidden-image screens)
-  std::string banner;       // a strip over the top of the image (the secondary question)
+  std::string banner;       // the question band above the image (the primary or secondary question)
   std::string footer;       // small line at the bottom (key help)
   std::vector<StudyButton> buttons;
   std::optional<std::array<float, 2>> crosshair;  // pixels
@@ -30,12 +26,6 @@ struct StudyScreen {
   std::optional<std::array<float, 3>> circle;     // centre x, y, radius (pixels)
   double time_left_fraction = -1;                 // a bar while the clock runs; < 0: none
 };
-
-// The type size of the study screens: large, from the framebuffer's height.
-float study_em(int w, int h);
-
-// Bottom row of `labels.size()` equal buttons, ids paired with labels.
-std::vector<StudyButton> bottom_buttons(const std::vector<std::pair<std::string, std::string>>& ids_labels, int w, int h);
 
 // Draws into the bound framebuffer (w x h), after the image; the kiosk's HUD context (hud.h) must exist.
 void draw_study_screen(const StudyScreen& screen, int w, int h);

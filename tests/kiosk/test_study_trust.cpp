@@ -1,0 +1,127 @@
+// Scripted headless study sessions (the real focusdvr binary, CPU backend, small images) for the ways a
+// reader study's data can be wrong although every part "works": a double-click answering twice, inputs
+// taken for a screen the reader had not seen yet, an image that is not the one the author framed. Each test
+// reads back what the session stored in the SQLite database.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+
+#include "app/study/study_db.h"
+#include "app/study/study_file.h"
+#include "child_process.h"
+
+namespace fdvr {
+namespace {
+
+using namespace fdvr::testing;
+using study::Answer;
+
+const std::string kBin = FOCUSDVR_KIOSK_BIN;
+
+void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+const char* kScene = R"(
+[case.scene.volume]
+source = "phantom:ct-angiography"
+phantom_size = 48
+[case.scene.lens]
+n_max = 10
+[case.scene.effects]
+tfbb = false
+[case.scene.quality]
+early_termination = 0.5
+)";
+
+std::string normal_case(const std::string& id, double limit_s) {
+  return "\n[[case]]\nid = \"" + id + "\"\nmethod = \"FF/NCC\"\ntrial = \"still\"\nprimary = \"Abnormal?\"\n" +
+         "secondary = \"Click on it.\"\nabnormal = false\ntime_limit_s = " + std::to_string(limit_s) + "\n" + kScene;
+}
+
+// Few refinement frames, so that each case converges quickly on two CPU cores.
+std::string kiosk_config(const std::string& dir) {
+  write(dir + "/kiosk.toml", "[render]\nbackend = \"cpu\"\nrefine_frames = 4\n");
+  return dir + "/kiosk.toml";
+}
+
+std::vector<std::string> study_args(const std::string& dir, const std::string& study, const std::string& script,
+                                    const std::string& size) {
+  return {kBin, "--config", kiosk_config(dir), "--display", "headless", "--size", size, "--snapshot-dir", dir,
+          "--study", study, "--reader", "r1", "--script", script};
+}
+
+#define SKIP_WITHOUT_EGL(rc, log)                                                  \
+  if ((rc) == 1 && read_file(log).find("headless display:") != std::string::npos) \
+    GTEST_SKIP() << "no headless EGL here (Mesa surfaceless or device platform): " << read_file(log);
+
+std::map<std::string, study::TrialRecord> by_case(const std::vector<study::TrialRecord>& trials) {
+  std::map<std::string, study::TrialRecord> m;
+  for (const auto& t : trials) m[t.case_id] = t;
+  return m;
+}
+
+// Point 1 of the study's data: a double-click (two presses 120 ms apart, at one place) on "Show image" and
+// then on "Yes", at several places along the button row. Whatever each place means on the first screen,
+// the second press must not give another answer: no case may be answered within the first half second
+// (the double-click on "Show image" must not answer at all), and a "yes" must never become a "no".
+TEST(StudyTrust, DoubleClicksNeverAnswerTwice) {
+  const std::string dir = temp_dir("study-double-click");
+  const std::string path = dir + "/d.toml";
+  // Places along the button row at 512x320 (fractions of the window), the show press at 0.45.
+  const std::vector<double> xs = {0.2, 0.3, 0.35, 0.42, 0.47};
+  std::string cases = "[study]\nname = \"double\"\nimage_aspect = 1.6\n";
+  for (size_t i = 0; i < xs.size(); ++i) cases += normal_case("c" + std::to_string(i), 2.5);
+  cases += normal_case("guard", 2.5);  // yes, then 120 ms later a press on the image: not a marking click
+  write(path, cases);
+  const study::Study st = study::load_study(path);
+  std::vector<std::string> order;
+  {
+    study::StudyDb db(study::default_database_path(path));
+    order = db.open_session(st, "r1", 7).plan.order;
+  }
+  std::string script;
+  for (size_t i = 0; i < order.size(); ++i) {
+    if (order[i] == "guard") {
+      script += "converged study.screen_x set 0.45\n+0 study.screen_y set 0.86\n+0 study.tap trigger\n";
+      script += "+800 study.screen_x set 0.25\n+0 study.tap trigger\n";                    // yes
+      script += "+120 study.screen_x set 0.5\n+0 study.screen_y set 0.45\n+0 study.tap trigger\n";  // too soon
+      script += "+700 study.tap trigger\n+2000 study.pointer_u add 0\n";                   // the real click
+      continue;
+    }
+    const double x = xs[size_t(std::stoi(order[i].substr(1)))];
+    script += "converged study.screen_x set 0.45\n+0 study.screen_y set 0.86\n+0 study.tap trigger\n+120 study.tap trigger\n";
+    script += "+800 study.screen_x set " + std::to_string(x) + "\n+0 study.tap trigger\n+120 study.tap trigger\n";
+    script += "+3000 study.pointer_u add 0\n";  // the case times out (2.5 s) unless answered
+  }
+  write(dir + "/s.script", script);
+  Child k = spawn(study_args(dir, path, dir + "/s.script", "512x320"), dir + "/log.txt");
+  const int rc = wait_for(k, 300);
+  SKIP_WITHOUT_EGL(rc, dir + "/log.txt");
+  ASSERT_EQ(rc, 0) << read_file(dir + "/log.txt");
+  study::StudyDb db(study::default_database_path(path));
+  const auto trials = db.trials("double");
+  ASSERT_EQ(trials.size(), xs.size() + 1) << read_file(dir + "/log.txt");
+  int yes = 0;
+  for (const auto& t : trials) {
+    if (t.case_id == "guard") {
+      EXPECT_EQ(t.final_answer, Answer::Yes);
+      ASSERT_TRUE(t.click) << "the click 0.7 s after the press that answered yes was not taken";
+      EXPECT_GT(t.click->t_s - t.answer_time_s, 0.5) << "a press 120 ms after yes was taken as the marking click";
+      continue;
+    }
+    SCOPED_TRACE(t.case_id + " at x " + std::to_string(xs[size_t(std::stoi(t.case_id.substr(1)))]));
+    if (t.first_answer != Answer::None) {
+      EXPECT_GT(t.answer_time_s, 0.5) << "answered by the double-click on Show image";
+    }
+    EXPECT_FALSE(t.answer_changed) << "the second click of a double-click changed the answer";
+    if (t.first_answer == Answer::Yes) {
+      ++yes;
+      EXPECT_EQ(t.final_answer, Answer::Yes);
+    }
+  }
+  EXPECT_GE(yes, 1) << "no place of the button row answered yes: the test exercised nothing";
+}
+
+}  // namespace
+}  // namespace fdvr
