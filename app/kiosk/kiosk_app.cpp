@@ -134,6 +134,15 @@ class Kiosk {
   const Image& frame_image() { return transfer_->host_image(*renderer_); }
   HudModel hud_model() const;
   void dump_state() const;
+  void present_study_screen();
+  // A script's `converged` also waits for the study screen to be steady (no acknowledgement between cases,
+  // the screen on display): a scripted reader answers what it sees, as a person would.
+  bool study_settled() const {
+#if FOCUSDVR_HAVE_STUDY
+    if (study_) return study_->settled();
+#endif
+    return true;
+  }
 
   KioskOptions opt_;
   KioskConfig cfg_;
@@ -372,11 +381,23 @@ void Kiosk::render_frame(std::int64_t now) {
     hud_->draw(m, dw, dh, last_frame_ns_ ? double(now - last_frame_ns_) * 1e-9 : 1.0 / 60);
   }
 #if FOCUSDVR_HAVE_STUDY
-  if (study_) study_->draw(dw, dh, now);
+  if (study_) study_->draw(dw, dh, now_ns());  // on display from now (after the render), not from `now`
 #endif
   // A screenshot is the framebuffer before the swap (afterwards its contents are undefined).
   if (!opt_.screenshot_path.empty()) screenshot_ = read_framebuffer_rgba(dw, dh), shot_w_ = dw, shot_h_ = dh;
 }
+
+#if FOCUSDVR_HAVE_STUDY
+// The study screen over the image already in the texture (no render): after an answer, while the study
+// waits, and whenever the screen changed over a still view.
+void Kiosk::present_study_screen() {
+  const int w = display_->width(), h = display_->height();
+  presenter_->draw(display_->framebuffer(), w, h);
+  study_->draw(w, h, now_ns());
+  if (!opt_.screenshot_path.empty()) screenshot_ = read_framebuffer_rgba(w, h), shot_w_ = w, shot_h_ = h;
+  display_->present();
+}
+#endif
 
 HudModel Kiosk::hud_model() const {
   HudModel m;
@@ -584,7 +605,7 @@ int Kiosk::run() {
     if (hub_)
       for (const ControlEvent& e : hub_->poll(now)) handle(e, e.source.find("replay") == std::string::npos);
 #endif
-    for (const ControlEvent& e : script_.poll(now, converged_)) handle(e, false);
+    for (const ControlEvent& e : script_.poll(now, converged_ && study_settled())) handle(e, false);
     if (cfg_.demo_after_min > 0) {
       if (!demo_active_ && now - last_user_ns_ > std::int64_t(cfg_.demo_after_min * 60e9)) {
         demo_ = ScriptPlayer(demo_script, now);
@@ -626,6 +647,7 @@ int Kiosk::run() {
     if (study_) {  // the case clock; the next case's scene (its clock waits until that image has converged)
       study_->tick(now, converged_);
       study_->observe(controls_, now);
+      if (study_->screen_changed()) present_study_screen();  // "answer recorded" before a slow load or frame
       if (study_->take_scene_change()) {
         load_scene();
         accumulated_ = 0;
@@ -639,14 +661,7 @@ int Kiosk::run() {
     // 3. Render and present, or idle.
     const bool idle = converged_ && snapshots_pending_ == 0 && !sweep_.running();
 #if FOCUSDVR_HAVE_STUDY
-    if (idle && study_ && study_->needs_redraw(now)) {  // the study screen changed over a frozen image
-      presenter_->draw(display_->framebuffer(), display_->width(), display_->height());
-      study_->draw(display_->width(), display_->height(), now);
-      if (!opt_.screenshot_path.empty())
-        screenshot_ = read_framebuffer_rgba(display_->width(), display_->height()), shot_w_ = display_->width(),
-        shot_h_ = display_->height();
-      display_->present();
-    }
+    if (idle && study_ && study_->needs_redraw(now)) present_study_screen();  // changed over a frozen image
 #endif
     if (idle) {
       if (auto_exit && script_.finished()) break;

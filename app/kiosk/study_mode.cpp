@@ -237,6 +237,13 @@ void StudyMode::press(const std::string& what, std::int64_t ns) {
   }
   if (!session_) return;
   const double t = clock(ns);
+  const Phase before = session_->phase();
+  const int done_before = session_->cases_done();
+  const bool late = (before == Phase::Viewing || before == Phase::Marking) && session_->time_left(t) <= 0;
+  struct Ack {  // whatever ended the case below, say so at once
+    StudyMode* m; Phase before; int done; bool late; std::int64_t ns;
+    ~Ack() { m->acknowledge(before, done, late, ns); }
+  } ack{this, before, done_before, late, ns};
   switch (session_->phase()) {
     case Phase::Question:
       if (what == "show" || what == "next") show_pending_ = true;  // shown once the image has converged
@@ -271,7 +278,16 @@ void StudyMode::tick(std::int64_t now_ns, bool view_converged) {
   if (!view_ready_ && view_converged) dirty_ = true;
   view_ready_ = view_converged;
   if (!session_) return;
-  if (session_->tick(t)) dirty_ = true;
+  if (ack_active_ && now_ns >= ack_until_ns_) {  // the acknowledgement has been seen: the next screen
+    ack_active_ = false;
+    dirty_ = true;
+  }
+  const Phase before = session_->phase();
+  const int done_before = session_->cases_done();
+  if (session_->tick(t)) {
+    dirty_ = true;
+    acknowledge(before, done_before, true, now_ns);
+  }
   if (show_pending_ && session_->phase() == Phase::Question && view_ready_ && !scene_change_) {
     const study::Case* c = session_->current_case();
     if (c && c->id == loaded_case_) {
@@ -285,8 +301,21 @@ void StudyMode::tick(std::int64_t now_ns, bool view_converged) {
   if (session_->phase() != Phase::Question) show_pending_ = false;
 }
 
+void StudyMode::acknowledge(Phase before, int done_before, bool timed_out, std::int64_t ns) {
+  if (!session_ || session_->cases_done() == done_before) return;
+  if (!timed_out) ack_text_ = "Answer recorded.";
+  else if (before == Phase::Marking) ack_text_ = "Time is up.\nYour \"yes\" is recorded; no point was marked.";
+  else ack_text_ = "Time is up.\nNo answer was given for this case.";
+  ack_active_ = true;
+  ack_until_ns_ = ns + std::int64_t(kAcknowledgeS * 1e9);
+  dirty_ = true;
+  spdlog::info("study: {} ({} of {} cases done)", ack_text_.substr(0, ack_text_.find('\n')), session_->cases_done(),
+               session_->cases_total());
+}
+
 double StudyMode::seconds_until_due(std::int64_t now_ns) const {
   if (!session_) return 1.0;
+  if (ack_active_) return std::clamp(double(ack_until_ns_ - now_ns) * 1e-9, 0.0, 1.0);
   const Phase ph = session_->phase();
   if (ph != Phase::Viewing && ph != Phase::Marking) return show_pending_ ? 0.05 : 1.0;
   const double t = std::max(last_t_, double(now_ns) * 1e-9);
@@ -313,6 +342,7 @@ void StudyMode::mark_drawn(int w, int h, std::int64_t now_ns) {
   last_draw_ns_ = now_ns;
   const std::string key = screen_key();
   if (key != drawn_key_) {
+    if (ack_active_) spdlog::info("study: acknowledgement on screen {:.0f} ms after the case ended", std::max(0.0, double(now_ns - (ack_until_ns_ - std::int64_t(kAcknowledgeS * 1e9))) * 1e-6));
     drawn_key_ = key;
     drawn_since_ns_ = now_ns;
   }
@@ -322,6 +352,7 @@ std::string StudyMode::screen_key() const {
   // What a press means: the stage, the phase and the case (with its place in the order, for a study that
   // shows one case twice). Messages, the clock bar and the crosshair change nothing a press means.
   std::string k = std::to_string(int(stage_));
+  if (ack_active_) return k + "/ack/" + std::to_string(session_ ? session_->cases_done() : 0);
   if (stage_ == Stage::Session && session_) {
     k += "/" + std::to_string(int(session_->phase())) + "/" + std::to_string(session_->cases_done());
     if (const study::Case* c = session_->current_case()) k += "/" + c->id;
@@ -332,7 +363,8 @@ std::string StudyMode::screen_key() const {
 bool StudyMode::accepts(std::int64_t t_ns, bool pointer, const std::string& what) const {
   if (stage_ == Stage::Author) return true;
   std::string why;
-  if (screen_key() != drawn_key_) why = "its screen was not on display yet";
+  if (ack_active_) why = "the case before has just ended (\"" + ack_text_.substr(0, ack_text_.find('\n')) + "\" is on display)";
+  else if (screen_key() != drawn_key_) why = "its screen was not on display yet";
   else if (t_ns < drawn_since_ns_) why = "it came before its screen was on display";
   else if (pointer && t_ns < drawn_since_ns_ + std::int64_t(kPointerGuardS * 1e9))
     why = "it came within " + std::to_string(int(kPointerGuardS * 1000)) + " ms of a screen change (double-click guard)";
@@ -389,6 +421,11 @@ StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
   const study::Case* c = session_->current_case();
   const std::string progress = "Case " + std::to_string(std::min(session_->cases_done() + 1, session_->cases_total())) +
                                " of " + std::to_string(session_->cases_total());
+  if (ack_active_) {  // between cases: what happened, until the next screen can be trusted to be seen
+    s.title = progress;
+    s.body = ack_text_;
+    return s;
+  }
   switch (session_->phase()) {
     case Phase::Question:
       s.title = progress;

@@ -96,6 +96,13 @@ class StudyMode {
   // Pointer presses (mouse, touch) within this long after a screen change are ignored: the second click of
   // a double-click belongs to the screen before.
   static constexpr double kPointerGuardS = 0.5;
+  // After a case ends, "Answer recorded" / "Time is up" stays this long at least (and until the kiosk has
+  // drawn the next screen); no input counts for the next case before its question is on display.
+  static constexpr double kAcknowledgeS = 1.0;
+  // True when what a press means has changed since the last draw: the kiosk presents the study screen at
+  // once (before loading or rendering the next case), so the reader sees the acknowledgement.
+  bool screen_changed() const { return screen_key() != drawn_key_; }
+  bool settled() const { return !ack_active_ && !screen_changed(); }
 
   bool hud_allowed() const { return opt_.author; }
   bool session_finished() const;
@@ -111,6 +118,7 @@ class StudyMode {
   // A press is taken only for the screen on display when it happened (study_layout.h explains the guard).
   std::string screen_key() const;
   bool accepts(std::int64_t t_ns, bool pointer, const std::string& what) const;
+  void acknowledge(study::Phase before, int done_before, bool timed_out, std::int64_t ns);
   void note(const std::string& message, std::int64_t ns);
   // Author mode.
   void author_action(const ControlEvent& e);
@@ -139,6 +147,9 @@ class StudyMode {
   int fb_w_ = 0, fb_h_ = 0;       // the framebuffer of the last draw (study.tap)
   std::string drawn_key_;         // screen_key() of the screen on display ...
   std::int64_t drawn_since_ns_ = 0;  // ... since then
+  bool ack_active_ = false;       // "Answer recorded" / "Time is up" between two cases
+  std::string ack_text_;
+  std::int64_t ack_until_ns_ = 0;
   std::map<std::string, double> baseline_;  // interactive controls' last logged values
   bool baseline_valid_ = false;
   mutable bool dirty_ = true;

@@ -123,5 +123,65 @@ TEST(StudyTrust, DoubleClicksNeverAnswerTwice) {
   EXPECT_GE(yes, 1) << "no place of the button row answered yes: the test exercised nothing";
 }
 
+// Point 3: between two cases the reader is told at once what happened ("Answer recorded", "Time is up"), and
+// a "show image" given before the next case's question is on display (here 50 ms after the answer, as a
+// Space pressed while the next case loads) must not start that case: its clock starts only with the show
+// given 2.5 s later.
+TEST(StudyTrust, NothingCountsForTheNextCaseBeforeItsQuestionIsShown) {
+  const std::string dir = temp_dir("study-gap");
+  const std::string path = dir + "/g.toml";
+  write(path, "[study]\nname = \"gap\"\n" + normal_case("a", 10) + normal_case("b", 10) + normal_case("timeout", 1));
+  const study::Study st = study::load_study(path);
+  std::vector<std::string> order;
+  {
+    study::StudyDb db(study::default_database_path(path));
+    order = db.open_session(st, "r1", 3).plan.order;
+  }
+  std::string script;
+  for (const std::string& id : order) {
+    if (id == "timeout") {
+      // Time runs out at 1 s; a show 100 ms later is as early as the one after an answer.
+      script += "converged study.show trigger\n+1100 study.show trigger\n+2500 study.pointer_u add 0\n";
+    } else {
+      script += "converged study.show trigger\n+300 study.no trigger\n+50 study.show trigger\n";
+      script += "+2500 study.pointer_u add 0\n";
+    }
+  }
+  // The last case's early show has no next case to start; the session is finished then.
+  write(dir + "/s.script", script);
+  Child k = spawn(study_args(dir, path, dir + "/s.script", "256x160"), dir + "/log.txt");
+  const int rc = wait_for(k, 300);
+  SKIP_WITHOUT_EGL(rc, dir + "/log.txt");
+  ASSERT_EQ(rc, 0) << read_file(dir + "/log.txt");
+  const std::string log = read_file(dir + "/log.txt");
+  study::StudyDb db(study::default_database_path(path));
+  ASSERT_EQ(db.trials("gap").size(), 3u) << log;
+  // Each show after the first comes at least 2.5 s after the event that ended the case before.
+  double last_end = -1;
+  int shows = 0;
+  for (const auto& row : db.events("gap")) {
+    const study::SessionEvent& e = row.event;
+    if (e.kind == study::SessionEvent::ShowImage) {
+      ++shows;
+      if (last_end >= 0) {
+        EXPECT_GT(e.t - last_end, 2.3) << "case " << e.case_id << " was started by a show given before its question";
+      }
+    }
+    if (e.kind == study::SessionEvent::AnswerGiven || e.kind == study::SessionEvent::TimedOut) last_end = e.t;
+  }
+  EXPECT_EQ(shows, 3);
+  // The acknowledgements were put on screen at once, and said the right thing.
+  EXPECT_NE(log.find("study: Answer recorded."), std::string::npos) << log;
+  EXPECT_NE(log.find("study: Time is up."), std::string::npos) << log;
+  int acks = 0;
+  for (size_t p = log.find("acknowledgement on screen "); p != std::string::npos;
+       p = log.find("acknowledgement on screen ", p + 1)) {
+    ++acks;
+    const double ms = std::stod(log.substr(p + 26));
+    EXPECT_LT(ms, 250) << "the acknowledgement waited for something";
+  }
+  EXPECT_EQ(acks, 3) << log;
+}
+
 }  // namespace
 }  // namespace fdvr
