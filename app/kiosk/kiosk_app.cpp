@@ -135,6 +135,12 @@ class Kiosk {
   HudModel hud_model() const;
   void dump_state() const;
   void present_study_screen();
+  // Where the rendered image goes: the whole framebuffer, or in study mode the study's image region (its
+  // image_aspect, not covered by the question or the buttons: study_layout.h).
+  struct ImageRect {
+    int x = 0, y = 0, w = 1, h = 1;
+  };
+  ImageRect image_rect() const;
   // A script's `converged` also waits for the study screen to be steady (no acknowledgement between cases,
   // the screen on display): a scripted reader answers what it sees, as a person would.
   bool study_settled() const {
@@ -209,7 +215,8 @@ void Kiosk::load_scene() {
 #endif
   volume_ = load_scene_volume(scene, cfg_.show_patient);  // the identity only where configured (never logged)
   build_render_params(scene, volume_);  // validates the lens against the volume now, not mid-loop
-  view_ = std::make_unique<KioskView>(scene, volume_, display_->width(), display_->height());
+  const ImageRect ir = image_rect();
+  view_ = std::make_unique<KioskView>(scene, volume_, ir.w, ir.h);
   controls_ = ControlRegistry();
   view_->configure(controls_);
   renderer_->set_volume(volume_);
@@ -343,9 +350,10 @@ void Kiosk::reload_config() {
 
 void Kiosk::render_frame(std::int64_t now) {
   const int dw = display_->width(), dh = display_->height();
+  const ImageRect ir = image_rect();
   const bool moving = sweep_.running() || now - last_change_ns_ < std::int64_t(cfg_.settle_ms * 1e6);
   level_ = moving ? quality_->level() : QualityLevel{};
-  const int w = std::max(16, int(std::lround(dw * level_.scale))), h = std::max(16, int(std::lround(dh * level_.scale)));
+  const int w = std::max(16, int(std::lround(ir.w * level_.scale))), h = std::max(16, int(std::lround(ir.h * level_.scale)));
   Scene scene = view_->scene_for(controls_, w, h);
   params_ = build_render_params(scene, volume_);
   // The TF is re-baked only when the preset or a material's blur changed.
@@ -365,7 +373,7 @@ void Kiosk::render_frame(std::int64_t now) {
   if (moving) quality_->update(level_, render_ms_);
   // Zero-copy on the CUDA backend (device frame -> GL texture), else read_image + upload: frame_transfer.h.
   transfer_ms_ = transfer_->transfer(*renderer_, *presenter_, params_.camera.width, params_.camera.height);
-  presenter_->draw(display_->framebuffer(), dw, dh);
+  presenter_->draw(display_->framebuffer(), dw, dh, ir.x, ir.y, ir.w, ir.h);
 
   const int refine = std::max(cfg_.refine_frames, scene.quality.frames);
   converged_ = !moving && accumulated_ >= refine;
@@ -387,12 +395,24 @@ void Kiosk::render_frame(std::int64_t now) {
   if (!opt_.screenshot_path.empty()) screenshot_ = read_framebuffer_rgba(dw, dh), shot_w_ = dw, shot_h_ = dh;
 }
 
+Kiosk::ImageRect Kiosk::image_rect() const {
+  ImageRect r{0, 0, std::max(1, display_->width()), std::max(1, display_->height())};
+#if FOCUSDVR_HAVE_STUDY
+  if (study_) {
+    const PixelRect p = study_->layout(r.w, r.h).image;
+    r = {int(p.x0), int(p.y0), std::max(1, int(p.width())), std::max(1, int(p.height()))};
+  }
+#endif
+  return r;
+}
+
 #if FOCUSDVR_HAVE_STUDY
 // The study screen over the image already in the texture (no render): after an answer, while the study
 // waits, and whenever the screen changed over a still view.
 void Kiosk::present_study_screen() {
   const int w = display_->width(), h = display_->height();
-  presenter_->draw(display_->framebuffer(), w, h);
+  const ImageRect ir = image_rect();
+  presenter_->draw(display_->framebuffer(), w, h, ir.x, ir.y, ir.w, ir.h);
   study_->draw(w, h, now_ns());
   if (!opt_.screenshot_path.empty()) screenshot_ = read_framebuffer_rgba(w, h), shot_w_ = w, shot_h_ = h;
   display_->present();
@@ -535,17 +555,17 @@ int Kiosk::run() {
   if (study_) {
     if (!study_->hud_allowed()) hud_visible_ = false;  // readers see only the case
     study_->set_host({[this](double u, double v) {
-                        const int w = display_->width(), h = display_->height();
-                        Scene s = view_->scene_for(controls_, w, h);
+                        const ImageRect ir = image_rect();
+                        Scene s = view_->scene_for(controls_, ir.w, ir.h);
                         return pick_patient_point(build_render_params(s, volume_), volume_, build_transfer_table(s, volume_),
                                                   u, v, float(cfg_.pick_threshold));
                       },
-                      [this] { return view_->scene_for(controls_, display_->width(), display_->height()); }});
+                      [this] { return view_->scene_for(controls_, image_rect().w, image_rect().h); }});
   }
 #endif
   quality_ = std::make_unique<AdaptiveQuality>(cfg_.target_frame_ms, float(cfg_.min_scale), float(cfg_.max_step_factor));
   saver_ = std::make_unique<StateSaver>(cfg_.state_file, std::int64_t(cfg_.state_debounce_ms * 1e6));
-  keyboard_.set_pan_scale(2.0 * view_->radius_mm() / std::max(1, display_->height()));
+  keyboard_.set_pan_scale(2.0 * view_->radius_mm() / image_rect().h);
 
   if (!cfg_.state_file.empty()) {
     try {
@@ -627,11 +647,12 @@ int Kiosk::run() {
     // 2. Pick-to-focus acts on the current view (full resolution, screen centre or pointer).
     if (pick_pending_) {
       pick_pending_ = false;
-      Scene s = view_->scene_for(controls_, display_->width(), display_->height());
+      const ImageRect ir = image_rect();
+      Scene s = view_->scene_for(controls_, ir.w, ir.h);
       RenderParams full = build_render_params(s, volume_);
       if (table_key_.empty()) table_ = build_transfer_table(s, volume_);
-      float px = 0.5f * float(display_->width()), py = 0.5f * float(display_->height());
-      if (keyboard_.pick_at_pointer()) px = float(keyboard_.pick_x()), py = float(keyboard_.pick_y());
+      float px = 0.5f * float(ir.w), py = 0.5f * float(ir.h);
+      if (keyboard_.pick_at_pointer()) px = float(keyboard_.pick_x() - ir.x), py = float(keyboard_.pick_y() - ir.y);
       keyboard_.clear_pick();
       const float d = pick_focus_depth(full, volume_, table_, px, py, float(cfg_.pick_threshold));
       if (d > 0 && controls_.set("focus_distance", d)) {

@@ -10,7 +10,8 @@ float study_em(int w, int h) { return std::clamp(std::min(h / 24.f, w / 36.f), 1
 StudyLayout study_layout(int w, int h, double aspect) {
   StudyLayout l;
   const float W = float(std::max(w, 1)), H = float(std::max(h, 1));
-  l.em = study_em(w, h);
+  // The bands take at most half the height (tiny windows: smaller type rather than no image).
+  l.em = std::min(study_em(w, h), 0.5f * H / 7.3f);
   const float em = l.em;
   // Top: two lines of the question at 0.9 em. Bottom: a button row (2.2 em), the clock bar and a line of key
   // help, with margins.

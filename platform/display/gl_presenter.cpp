@@ -97,7 +97,9 @@ void GlPresenter::upload(const Image& image) {
   glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, image.width, image.height, GL_RGBA, GL_UNSIGNED_BYTE, staging_.data());
 }
 
-void GlPresenter::draw(unsigned framebuffer, int fb_w, int fb_h) {
+void GlPresenter::draw(unsigned framebuffer, int fb_w, int fb_h) { draw(framebuffer, fb_w, fb_h, 0, 0, fb_w, fb_h); }
+
+void GlPresenter::draw(unsigned framebuffer, int fb_w, int fb_h, int rx, int ry, int rw, int rh) {
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
   glViewport(0, 0, fb_w, fb_h);
   glDisable(GL_BLEND);
@@ -106,9 +108,9 @@ void GlPresenter::draw(unsigned framebuffer, int fb_w, int fb_h) {
   glClear(GL_COLOR_BUFFER_BIT);
   if (w_ <= 0 || h_ <= 0) return;
   // Fit the image's aspect into the framebuffer, centred.
-  const double s = std::min(double(fb_w) / w_, double(fb_h) / h_);
+  const double s = std::min(double(rw) / w_, double(rh) / h_);
   const int vw = int(w_ * s + 0.5), vh = int(h_ * s + 0.5);
-  glViewport((fb_w - vw) / 2, (fb_h - vh) / 2, vw, vh);
+  glViewport(rx + (rw - vw) / 2, fb_h - ry - rh + (rh - vh) / 2, vw, vh);  // GL's origin is bottom left
   glUseProgram(program_);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, texture_);

@@ -27,6 +27,9 @@ class GlPresenter {
 
   // Clears `framebuffer` to black and draws the image fitted into fb_w x fb_h.
   void draw(unsigned framebuffer, int fb_w, int fb_h);
+  // The same, fitted into the rectangle (x, y, w, h) of the framebuffer, top-left origin (the rest black): a
+  // region of the screen that other things surround but do not cover (the reader study's image).
+  void draw(unsigned framebuffer, int fb_w, int fb_h, int x, int y, int w, int h);
 
  private:
   unsigned texture_ = 0, program_ = 0, vao_ = 0;

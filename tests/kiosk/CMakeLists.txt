@@ -21,7 +21,7 @@ if(TARGET focusdvr_study)
     ${CMAKE_SOURCE_DIR}/app/kiosk/study_pick.cpp ${CMAKE_SOURCE_DIR}/app/kiosk/study_scene_toml.cpp
     ${CMAKE_SOURCE_DIR}/app/kiosk/study_layout.cpp)
   target_include_directories(test_study_mode PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(test_study_mode PRIVATE focusdvr_kiosk_core focusdvr_study)
+  target_link_libraries(test_study_mode PRIVATE focusdvr_kiosk_core focusdvr_study focusdvr_image_io)
   add_dependencies(test_study_mode focusdvr)
   target_compile_definitions(test_study_mode PRIVATE FOCUSDVR_KIOSK_BIN="$<TARGET_FILE:focusdvr>")
 endif()

@@ -13,6 +13,7 @@
 #include <set>
 #include <thread>
 
+#include "app/kiosk/study_layout.h"
 #include "app/kiosk/study_pick.h"
 #include "app/scene/scene.h"
 #include "app/scene/scene_build.h"
@@ -144,8 +145,9 @@ TEST(StudyKiosk, ScriptedSessionProducesTheExpectedRecords) {
   // pick finds it.
   {
     Scene s = parse_scene_text(st.find("yes-click")->scene_toml, path);
-    s.quality.width = 128;
-    s.quality.height = 96;
+    const PixelRect image = study_layout(128, 96, st.image_aspect).image;  // where the kiosk renders the case
+    s.quality.width = int(image.width());
+    s.quality.height = int(image.height());
     for (Material& m : s.tf.materials) m.blur = 1;
     s.effects.dof = "stochastic";  // as the kiosk's view: no effect at aperture 0
     Volume v = load_scene_volume(s);
@@ -284,8 +286,9 @@ TEST(StudyKiosk, AuthorScriptAddsACaseThatParses) {
   ASSERT_TRUE(c.mark);
   EXPECT_DOUBLE_EQ(c.mark->screen.u, 0.5);
   // The saved scene reproduces the view: the pick under the mark's screen point is the stored patient point.
-  scene.quality.width = 128;
-  scene.quality.height = 96;
+  const PixelRect image = study_layout(128, 96, s.image_aspect).image;  // the author's view is the study's image
+  scene.quality.width = int(image.width());
+  scene.quality.height = int(image.height());
   Volume v = load_scene_volume(scene);
   StudyPick again = pick_patient_point(build_render_params(scene, v), v, build_transfer_table(scene, v), 0.5, 0.5);
   ASSERT_TRUE(again.patient_mm);

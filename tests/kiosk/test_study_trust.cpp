@@ -8,9 +8,15 @@
 #include <fstream>
 #include <map>
 
+#include <filesystem>
+
+#include "app/kiosk/study_pick.h"
+#include "app/scene/scene.h"
+#include "app/scene/scene_build.h"
 #include "app/study/study_db.h"
 #include "app/study/study_file.h"
 #include "child_process.h"
+#include "platform/image/image_io.h"
 
 namespace fdvr {
 namespace {
@@ -181,6 +187,97 @@ TEST(StudyTrust, NothingCountsForTheNextCaseBeforeItsQuestionIsShown) {
     EXPECT_LT(ms, 250) << "the acknowledgement waited for something";
   }
   EXPECT_EQ(acks, 3) << log;
+}
+
+// The last frame the kiosk rendered (--frames-out: the image without anything drawn over it).
+Image last_frame(const std::string& dir) {
+  std::string last;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".png" && e.path().string() > last) last = e.path().string();
+  return last.empty() ? Image() : read_png(last);
+}
+
+// Point 4: the case image is rendered at the study's image_aspect (1.0 here, in a 1.6 window) and nothing
+// covers it: the screenshot (with the study screen) contains the rendered frame unchanged, except where
+// the case's arrow is, and the arrow lies where the case puts it, in the image's own coordinates.
+TEST(StudyTrust, TheCaseImageHasItsAspectAndNothingCoversIt) {
+  const std::string dir = temp_dir("study-aspect");
+  const std::string path = dir + "/a.toml";
+  std::string c = normal_case("look", 10);
+  c.insert(c.find("[case.scene.volume]"), "arrow = { from = [0.05, 0.05], to = [0.3, 0.3] }\n");
+  write(path, "[study]\nname = \"aspect\"\nimage_aspect = 1.0\n" + c);
+  write(dir + "/s.script", "converged study.show trigger\n+800 study.pointer_u add 0\n");
+  std::filesystem::create_directories(dir + "/frames");
+  std::vector<std::string> a = study_args(dir, path, dir + "/s.script", "320x200");
+  a.insert(a.end(), {"--frames-out", dir + "/frames", "--screenshot", dir + "/shot.png"});
+  Child k = spawn(a, dir + "/log.txt");
+  const int rc = wait_for(k, 300);
+  SKIP_WITHOUT_EGL(rc, dir + "/log.txt");
+  ASSERT_EQ(rc, 0) << read_file(dir + "/log.txt");
+  const Image f = last_frame(dir + "/frames"), shot = read_png(dir + "/shot.png");
+  ASSERT_GT(f.width, 0);
+  EXPECT_LE(std::abs(f.width - f.height), 1) << "rendered " << f.width << "x" << f.height << " for image_aspect 1.0";
+  ASSERT_EQ(shot.width, 320);
+  // Find the frame in the screenshot (1:1, converged); outside the arrow's corner every pixel must match.
+  auto u8 = [](float v) { return int(std::lround(std::clamp(v, 0.f, 1.f) * 255)); };
+  int found_x = -1, found_y = -1;
+  for (int oy = 0; oy + f.height <= shot.height && found_x < 0; ++oy)
+    for (int ox = 0; ox + f.width <= shot.width && found_x < 0; ++ox) {
+      bool same = true;
+      for (int y = 0; y < f.height && same; ++y)
+        for (int x = 0; x < f.width && same; ++x) {
+          if (x < f.width * 0.4 && y < f.height * 0.4) continue;  // the arrow's corner
+          const Vec4& p = f.pixels[size_t(y) * f.width + x];
+          const Vec4& q = shot.pixels[size_t(oy + y) * shot.width + ox + x];
+          same = std::abs(u8(p.x) - u8(q.x)) <= 2 && std::abs(u8(p.y) - u8(q.y)) <= 2 && std::abs(u8(p.z) - u8(q.z)) <= 2;
+        }
+      if (same) found_x = ox, found_y = oy;
+    }
+  ASSERT_GE(found_x, 0) << "the rendered image is not on screen unchanged: something covers it or it is scaled";
+  // The arrow's middle (0.175, 0.175 of the image) is drawn in the arrow's yellow.
+  const Vec4& m = shot.pixels[size_t(found_y + int(0.175 * f.height)) * shot.width + found_x + int(0.175 * f.width)];
+  EXPECT_GT(u8(m.x), 200);
+  EXPECT_GT(u8(m.y), 170);
+  EXPECT_LT(u8(m.z), 120);
+}
+
+// Point 4, the marking: a click at an image point is stored with the surface point under that point of the
+// image as rendered at the study's aspect (the test's own pick on the case scene at the frame's size).
+TEST(StudyTrust, TheMarkIsInTheImagesOwnCoordinates) {
+  const std::string dir = temp_dir("study-mark");
+  const std::string path = dir + "/m.toml";
+  std::string c = normal_case("mark", 10);
+  c.replace(c.find("abnormal = false"), 16,
+            "abnormal = true\nmark = { patient_mm = [0.0, 0.0, 0.0], screen = [0.5, 0.5] }\n"
+            "tolerance = { diameter = 0.2, unit = \"screen\" }");
+  write(path, "[study]\nname = \"mark\"\nimage_aspect = 1.0\n" + c);
+  write(dir + "/s.script", "converged study.show trigger\n+600 study.yes trigger\n+700 study.pointer_u set 0.42\n"
+                           "+0 study.pointer_v set 0.45\n+0 study.click trigger\n");
+  std::filesystem::create_directories(dir + "/frames");
+  std::vector<std::string> a = study_args(dir, path, dir + "/s.script", "320x200");
+  a.insert(a.end(), {"--frames-out", dir + "/frames"});
+  Child k = spawn(a, dir + "/log.txt");
+  const int rc = wait_for(k, 300);
+  SKIP_WITHOUT_EGL(rc, dir + "/log.txt");
+  ASSERT_EQ(rc, 0) << read_file(dir + "/log.txt");
+  const Image f = last_frame(dir + "/frames");
+  EXPECT_LE(std::abs(f.width - f.height), 1) << "rendered " << f.width << "x" << f.height << " for image_aspect 1.0";
+  study::StudyDb db(study::default_database_path(path));
+  const auto trials = db.trials("mark");
+  ASSERT_EQ(trials.size(), 1u) << read_file(dir + "/log.txt");
+  ASSERT_TRUE(trials[0].click);
+  EXPECT_DOUBLE_EQ(trials[0].click->screen.u, 0.42);
+  EXPECT_TRUE(trials[0].marking_correct);  // 0.094 from the mark: inside the 0.1 radius
+  Scene s = parse_scene_text(study::load_study(path).cases[0].scene_toml, path);
+  s.quality.width = f.width;
+  s.quality.height = f.height;
+  for (Material& m : s.tf.materials) m.blur = 1;
+  s.effects.dof = "stochastic";  // as the kiosk's view: no effect at aperture 0
+  Volume v = load_scene_volume(s);
+  const StudyPick want = pick_patient_point(build_render_params(s, v), v, build_transfer_table(s, v), 0.42, 0.45);
+  ASSERT_TRUE(want.patient_mm) << "nothing under (0.42, 0.45) of the case view";
+  ASSERT_TRUE(trials[0].click->patient_mm);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR((*trials[0].click->patient_mm)[i], (*want.patient_mm)[i], 0.5) << i;
 }
 
 }  // namespace
