@@ -12,7 +12,7 @@ packages=(
   libnifti-dev zlib1g-dev libgdcm-dev libgdcm-tools libtomlplusplus-dev libcli11-dev libspdlog-dev libfmt-dev
   libpng-dev nlohmann-json3-dev libtbb-dev
   # tests and peers
-  libgtest-dev libgmock-dev dcm2niix
+  libgtest-dev libgmock-dev dcm2niix xdotool
   # kiosk display and HUD
   libegl-dev libgles-dev libglfw3-dev libdrm-dev libgbm-dev libimgui-dev libsystemd-dev
   libegl-mesa0 libgl1-mesa-dri libgles2 xvfb xauth

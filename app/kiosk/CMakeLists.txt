@@ -12,7 +12,7 @@ endif()
 
 add_library(focusdvr_kiosk_core STATIC
   controls.cpp script.cpp kiosk_config.cpp state_file.cpp adaptive_quality.cpp focus_tools.cpp view_state.cpp
-  keyboard_mouse.cpp platform_report.cpp)
+  keyboard_mouse.cpp platform_report.cpp input_pump.cpp)
 target_include_directories(focusdvr_kiosk_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(focusdvr_kiosk_core PUBLIC focusdvr_scene focusdvr_kms_select focusdvr_headers focusdvr_os)
 

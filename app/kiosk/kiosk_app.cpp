@@ -22,6 +22,7 @@
 #include "focus_tools.h"
 #include "frame_transfer.h"
 #include "hud.h"
+#include "input_pump.h"
 #include "kernels/renderer.h"
 #include "keyboard_mouse.h"
 #include "platform/display/display.h"
@@ -145,7 +146,7 @@ class Kiosk {
   // the screen on display): a scripted reader answers what it sees, as a person would.
   bool study_settled() const {
 #if FOCUSDVR_HAVE_STUDY
-    if (study_) return study_->settled();
+    if (study_) return study_->settled(now_ns());
 #endif
     return true;
   }
@@ -162,6 +163,7 @@ class Kiosk {
   std::unique_ptr<KioskView> view_;
   ControlRegistry controls_;
   KeyboardMouse keyboard_;
+  InputPump input_;  // renders on a worker while the display's input is read (and stamped) here
   FocusSweep sweep_;
   ScriptPlayer script_, demo_;
   bool demo_active_ = false;
@@ -368,7 +370,7 @@ void Kiosk::render_frame(std::int64_t now) {
   params_.step_mm *= level_.step_factor;
   const bool accumulate = !moving && accumulated_ > 0;
   params_.frame = moving ? uint32_t(frames_) : uint32_t(accumulated_);
-  render_ms_ = renderer_->render(params_, accumulate);
+  input_.run(*display_, [&] { render_ms_ = renderer_->render(params_, accumulate); });  // input stamped meanwhile
   accumulated_ = moving ? 0 : accumulated_ + 1;
   if (moving) quality_->update(level_, render_ms_);
   // Zero-copy on the CUDA backend (device frame -> GL texture), else read_image + upload: frame_transfer.h.
@@ -611,7 +613,7 @@ int Kiosk::run() {
       }
     }
     // 1. Controls from every source, in one stream.
-    for (const UiEvent& u : display_->poll_events()) {
+    for (const UiEvent& u : input_.take(*display_)) {
 #if FOCUSDVR_HAVE_STUDY
       if (study_ && study_->on_ui_event(u, display_->width(), display_->height())) {
         last_user_ns_ = u.time_ns;

@@ -316,10 +316,17 @@ void StudyMode::acknowledge(Phase before, int done_before, bool timed_out, std::
 double StudyMode::seconds_until_due(std::int64_t now_ns) const {
   if (!session_) return 1.0;
   if (ack_active_) return std::clamp(double(ack_until_ns_ - now_ns) * 1e-9, 0.0, 1.0);
+  double due = 1.0;
   const Phase ph = session_->phase();
-  if (ph != Phase::Viewing && ph != Phase::Marking) return show_pending_ ? 0.05 : 1.0;
-  const double t = std::max(last_t_, double(now_ns) * 1e-9);
-  return std::clamp(std::min(session_->time_left(t), 0.25), 0.0, 0.25);
+  if (ph != Phase::Viewing && ph != Phase::Marking) {
+    due = show_pending_ ? 0.05 : 1.0;
+  } else {
+    const double t = std::max(last_t_, double(now_ns) * 1e-9);
+    due = std::clamp(std::min(session_->time_left(t), 0.25), 0.0, 0.25);
+  }
+  const std::int64_t guard_end = drawn_since_ns_ + std::int64_t(kPointerGuardS * 1e9);  // settled() from then
+  if (now_ns < guard_end) due = std::min(due, double(guard_end - now_ns) * 1e-9);
+  return due;
 }
 
 bool StudyMode::needs_redraw(std::int64_t now_ns) const {

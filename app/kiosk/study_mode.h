@@ -102,7 +102,10 @@ class StudyMode {
   // True when what a press means has changed since the last draw: the kiosk presents the study screen at
   // once (before loading or rendering the next case), so the reader sees the acknowledgement.
   bool screen_changed() const { return screen_key() != drawn_key_; }
-  bool settled() const { return !ack_active_ && !screen_changed(); }
+  // Also past the pointer guard: a script's `converged` (a scripted reader) acts on a screen as a person can.
+  bool settled(std::int64_t now_ns) const {
+    return !ack_active_ && !screen_changed() && now_ns >= drawn_since_ns_ + std::int64_t(kPointerGuardS * 1e9);
+  }
 
   bool hud_allowed() const { return opt_.author; }
   bool session_finished() const;

@@ -3,10 +3,15 @@
 // taken for a screen the reader had not seen yet, an image that is not the one the author framed. Each test
 // reads back what the session stored in the SQLite database.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <thread>
 
 #include <filesystem>
 
@@ -278,6 +283,102 @@ TEST(StudyTrust, TheMarkIsInTheImagesOwnCoordinates) {
   ASSERT_TRUE(want.patient_mm) << "nothing under (0.42, 0.45) of the case view";
   ASSERT_TRUE(trials[0].click->patient_mm);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR((*trials[0].click->patient_mm)[i], (*want.patient_mm)[i], 0.5) << i;
+}
+
+double monotonic_s() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+std::string find_program(const std::vector<std::string>& candidates) {
+  for (const std::string& p : candidates)
+    if (file_exists(p)) return p;
+  return "";
+}
+
+// Point 2: a key pressed while a slow frame renders keeps the time it was pressed. The real window backend
+// (GLFW) under Xvfb, real key presses through XTest (xdotool), an interactive case whose focus a script keeps
+// changing so that frames render back to back at full resolution (about 0.3-0.5 s each on two cores). The answers
+// stored for the two keys (Y, then N) must carry the time the test pressed them, not the end of the frame.
+TEST(StudyTrust, AKeyPressedDuringASlowFrameKeepsItsTime) {
+  const std::string xvfb = find_program({"/usr/bin/Xvfb", "/usr/local/bin/Xvfb"});
+  const std::string xdotool = find_program({"/usr/bin/xdotool", "/usr/local/bin/xdotool"});
+  if (xvfb.empty() || xdotool.empty()) GTEST_SKIP() << "needs Xvfb and xdotool (scripts/install-deps.sh)";
+  const std::string dir = temp_dir("study-stamp");
+  int num = 700 + int(getpid() % 200);
+  while (file_exists("/tmp/.X11-unix/X" + std::to_string(num))) ++num;
+  const std::string disp = ":" + std::to_string(num);
+  Child x = spawn({xvfb, disp, "-screen", "0", "1024x768x24", "-nolisten", "tcp"}, dir + "/xvfb.txt");
+  for (int i = 0; i < 200 && !file_exists("/tmp/.X11-unix/X" + std::to_string(num)); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  struct StopX {
+    Child& x;
+    ~StopX() { kill(x.pid, SIGTERM), wait_for(x, 10); }
+  } stop_x{x};
+  if (!file_exists("/tmp/.X11-unix/X" + std::to_string(num))) GTEST_SKIP() << "Xvfb did not start";
+
+  const std::string path = dir + "/k.toml";
+  std::string c = normal_case("keys", 60);
+  c.replace(c.find("trial = \"still\""), 15, "trial = \"interactive\"");
+  c.replace(c.find("phantom_size = 48"), 17, "phantom_size = 128");
+  c.replace(c.find("early_termination = 0.5"), 23, "early_termination = 1.0\nstep_mm = 0.15");
+  write(path, "[study]\nname = \"keys\"\nimage_aspect = 1.0\n" + c);
+  // Full resolution also while moving: every frame is a slow one.
+  write(dir + "/kiosk.toml", "[render]\nbackend = \"cpu\"\nrefine_frames = 2\nmin_scale = 1.0\nmax_step_factor = 1.0\n");
+  std::string script = "converged study.show trigger\n";
+  for (int i = 0; i < 60; ++i) script += "+250 focus_distance add 1\n";
+  write(dir + "/s.script", script);
+  Child k = spawn({kBin, "--config", dir + "/kiosk.toml", "--display", "window", "--size", "800x560", "--study", path,
+                   "--reader", "r1", "--script", dir + "/s.script", "--dump-state", dir + "/state.json"},
+                  dir + "/log.txt", {"DISPLAY=" + disp});
+  struct StopK {
+    Child& k;
+    ~StopK() { if (k.pid > 0) kill(k.pid, SIGKILL), wait_for(k, 10); }
+  } stop_k{k};
+  // Wait for the image to be shown (the session stores show_image), then for the focus changes to start.
+  const std::string db_path = study::default_database_path(path);
+  bool shown = false;
+  for (int i = 0; i < 1200 && !shown; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    ASSERT_NE(waitpid(k.pid, nullptr, WNOHANG), k.pid) << read_file(dir + "/log.txt");
+    if (!file_exists(db_path)) continue;
+    study::StudyDb db(db_path);
+    for (const auto& e : db.events("keys")) shown = shown || e.event.kind == study::SessionEvent::ShowImage;
+  }
+  ASSERT_TRUE(shown) << read_file(dir + "/log.txt");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // The pointer over the window: without a window manager the focus follows it.
+  Child mv = spawn({xdotool, "mousemove", "400", "280"}, dir + "/xdo0.txt", {"DISPLAY=" + disp});
+  ASSERT_EQ(wait_for(mv, 20), 0) << read_file(dir + "/xdo0.txt");
+  std::vector<std::pair<double, double>> pressed;  // [before, after] the xdotool run, monotonic seconds
+  for (const char* key : {"y", "n"}) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1300));
+    const double t0 = monotonic_s();
+    Child kp = spawn({xdotool, "key", key}, dir + "/xdo.txt", {"DISPLAY=" + disp});
+    ASSERT_EQ(wait_for(kp, 20), 0) << read_file(dir + "/xdo.txt");
+    pressed.push_back({t0, monotonic_s()});
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(3000));  // the last slow frame ends, the answer is stored
+  kill(k.pid, SIGTERM);
+  ASSERT_EQ(wait_for(k, 60), 0) << read_file(dir + "/log.txt");
+  k.pid = -1;
+  std::vector<double> answers;
+  study::StudyDb db(db_path);
+  for (const auto& e : db.events("keys"))
+    if (e.event.kind == study::SessionEvent::AnswerGiven) answers.push_back(e.event.t);
+  ASSERT_EQ(answers.size(), 2u) << "the key presses did not arrive: " << read_file(dir + "/log.txt");
+  const std::string state = read_file(dir + "/state.json");
+  const size_t r = state.find("\"render\"");
+  ASSERT_NE(r, std::string::npos) << state;
+  const double render_ms = std::stod(state.substr(state.find("\"p50\":", r) + 6));
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_GE(answers[i], pressed[i].first - 0.005) << "key " << i;
+    EXPECT_LE(answers[i], pressed[i].second + 0.06) << "key " << i << " stamped " << answers[i] - pressed[i].second
+                                                    << " s after it was pressed (frames took " << render_ms << " ms)";
+  }
+  // The test only shows something when the frames were slower than its tolerance.
+  EXPECT_GT(render_ms, 200) << "frames too fast on this machine for the test to mean anything";
 }
 
 }  // namespace
