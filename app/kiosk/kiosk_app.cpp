@@ -136,6 +136,11 @@ class Kiosk {
   HudModel hud_model() const;
   void dump_state() const;
   void present_study_screen();
+  // A still view still shows HUD and message changes (H, a pick's result, a message running out): the
+  // image already in the texture is composited again with the overlays, nothing is rendered.
+  std::string overlay_key(std::int64_t now) const;
+  void recomposite();
+  std::string presented_overlay_;  // overlay_key() of what is on screen
   // Where the rendered image goes: the whole framebuffer, or in study mode the study's image region (its
   // image_aspect, not covered by the question or the buttons: study_layout.h).
   struct ImageRect {
@@ -390,6 +395,7 @@ void Kiosk::render_frame(std::int64_t now) {
     m.refine_frames = refine;
     hud_->draw(m, dw, dh, last_frame_ns_ ? double(now - last_frame_ns_) * 1e-9 : 1.0 / 60);
   }
+  presented_overlay_ = overlay_key(now_ns());
 #if FOCUSDVR_HAVE_STUDY
   if (study_) study_->draw(dw, dh, now_ns());  // on display from now (after the render), not from `now`
 #endif
@@ -411,15 +417,29 @@ Kiosk::ImageRect Kiosk::image_rect() const {
 #if FOCUSDVR_HAVE_STUDY
 // The study screen over the image already in the texture (no render): after an answer, while the study
 // waits, and whenever the screen changed over a still view.
-void Kiosk::present_study_screen() {
+void Kiosk::present_study_screen() { recomposite(); }
+#endif
+
+std::string Kiosk::overlay_key(std::int64_t now) const {
+  return std::string(hud_visible_ ? "hud|" : "-|") + (now < message_until_ns_ ? message_ : "");
+}
+
+void Kiosk::recomposite() {
   const int w = display_->width(), h = display_->height();
   const ImageRect ir = image_rect();
   presenter_->draw(display_->framebuffer(), w, h, ir.x, ir.y, ir.w, ir.h);
-  study_->draw(w, h, now_ns());
+  if (hud_visible_) {
+    HudModel m = hud_model();
+    m.refine_frames = std::max(cfg_.refine_frames, view_->base().quality.frames);
+    hud_->draw(m, w, h, 1.0 / 60);
+  }
+#if FOCUSDVR_HAVE_STUDY
+  if (study_) study_->draw(w, h, now_ns());
+#endif
   if (!opt_.screenshot_path.empty()) screenshot_ = read_framebuffer_rgba(w, h), shot_w_ = w, shot_h_ = h;
   display_->present();
+  presented_overlay_ = overlay_key(now_ns());
 }
-#endif
 
 HudModel Kiosk::hud_model() const {
   HudModel m;
@@ -686,6 +706,7 @@ int Kiosk::run() {
 #if FOCUSDVR_HAVE_STUDY
     if (idle && study_ && study_->needs_redraw(now)) present_study_screen();  // changed over a frozen image
 #endif
+    if (idle && overlay_key(now) != presented_overlay_) recomposite();  // HUD or message changed, view still
     if (idle) {
       if (auto_exit && script_.finished()) break;
       double timeout = cfg_.wait_timeout_ms * 1e-3;
@@ -695,6 +716,7 @@ int Kiosk::run() {
       if (std::int64_t n = script_.ns_until_next(now); n >= 0) timeout = std::min(timeout, double(n) * 1e-9);
       if (watchdog_usec) timeout = std::min(timeout, double(watchdog_usec) * 0.5e-6);
       if (saver_ && saver_->enabled()) timeout = std::min(timeout, cfg_.state_debounce_ms * 1e-3);
+      if (message_until_ns_ > now) timeout = std::min(timeout, double(message_until_ns_ - now) * 1e-9);  // clear it
       if (timeout > 0) display_->wait_events(timeout);
     } else {
       try {
