@@ -23,7 +23,8 @@ add_custom_command(OUTPUT ${bindings_cpp}
 
 add_library(focusdvr_kiosk_core STATIC
   controls.cpp script.cpp kiosk_config.cpp state_file.cpp adaptive_quality.cpp focus_tools.cpp view_state.cpp
-  keyboard_mouse.cpp platform_report.cpp first_run_scene.cpp default_bindings.cpp view_model.cpp ${bindings_cpp})
+  keyboard_mouse.cpp platform_report.cpp first_run_scene.cpp default_bindings.cpp view_model.cpp input_pump.cpp
+  ${bindings_cpp})
 target_include_directories(focusdvr_kiosk_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(focusdvr_kiosk_core PUBLIC focusdvr_scene focusdvr_kms_select focusdvr_headers focusdvr_os
                       focusdvr_dicom_names)
@@ -92,7 +93,7 @@ endforeach()
 # Reader study mode (study_*.cpp) when the study library is built (app/CMakeLists.txt adds it first).
 # Optional parts, chosen once here: each has a stand-in that refuses its options with the reason.
 if(TARGET focusdvr_study)
-  target_sources(focusdvr PRIVATE study_kiosk_mode.cpp study_mode.cpp study_screen.cpp study_pick.cpp
+  target_sources(focusdvr PRIVATE study_kiosk_mode.cpp study_mode.cpp study_screen.cpp study_layout.cpp study_pick.cpp
     study_scene_toml.cpp)
   target_link_libraries(focusdvr PRIVATE focusdvr_study)
 else()

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "hud.h"
+#include "input_pump.h"
 #include "input/control_event.h"
 #include "keyboard_mouse.h"
 #include "platform/display/display.h"
@@ -48,9 +49,12 @@ class KeyboardMouseSource : public ControlSource {
   void poll(std::int64_t now_ns, bool converged, std::vector<SourcedEvent>& out) override;
   void hud_devices(std::vector<HudDevice>& out) const override;
   KeyboardMouse& keys() { return keyboard_; }
+  // Events come from `pump` (stamped while frames render: input_pump.h) rather than straight from the display.
+  void set_pump(InputPump* pump) { pump_ = pump; }
 
  private:
   Display& display_;
+  InputPump* pump_ = nullptr;
   std::function<bool(const UiEvent&)> intercept_;
   std::function<void(std::int64_t)> on_consumed_;
   KeyboardMouse keyboard_;

@@ -5,7 +5,7 @@
 namespace fdvr {
 
 void KeyboardMouseSource::poll(std::int64_t, bool, std::vector<SourcedEvent>& out) {
-  for (const UiEvent& u : display_.poll_events()) {
+  for (const UiEvent& u : pump_ ? pump_->take(display_) : display_.poll_events()) {
     if (intercept_ && intercept_(u)) {
       if (on_consumed_) on_consumed_(u.time_ns);
       continue;

@@ -27,7 +27,9 @@ RenderedFrame FrameRenderer::render(const FrameRequest& req, const QualityLevel&
   f.params.step_mm *= level.step_factor;
   const bool accumulate = !req.moving && accumulated > 0;
   f.params.frame = req.moving ? uint32_t(req.frame_index) : uint32_t(accumulated);
-  f.render_ms = renderer_->render(f.params, accumulate);
+  auto work = [&] { f.render_ms = renderer_->render(f.params, accumulate); };
+  if (runner_) runner_(work);
+  else work();
   f.accumulated_after = req.moving ? 0 : accumulated + 1;
   if (req.moving) quality_.update(level, f.render_ms);
   // Zero-copy on the CUDA backend (device frame -> GL texture), else read_image + upload: frame_transfer.h.

@@ -3,6 +3,7 @@
 // resolution and step while the view moves) and the frame transfer (zero-copy or upload, frame_transfer.h).
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -32,6 +33,10 @@ class FrameRenderer {
   void start_present(PresentMode present) { transfer_ = std::make_unique<FrameTransfer>(present, *renderer_); }
   bool presenting() const { return transfer_ != nullptr; }
 
+  // The renderer's own work (no GL) runs inside `runner`: the kiosk's input pump, which meanwhile reads and
+  // stamps input on this thread (input_pump.h). Unset: called directly.
+  using Runner = std::function<void(const std::function<void()>& work)>;
+  void set_runner(Runner runner) { runner_ = std::move(runner); }
   void set_volume(const Volume& volume);
   void set_target_ms(double ms) { quality_.set_target_ms(ms); }
   // The internal resolution and step for the next frame (full quality when still).
@@ -52,6 +57,7 @@ class FrameRenderer {
   AdaptiveQuality quality_;
   TransferTable table_;
   std::string table_key_;
+  Runner runner_;
 };
 
 }  // namespace fdvr

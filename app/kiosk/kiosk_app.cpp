@@ -18,6 +18,7 @@
 #include "first_run_scene.h"
 #include "frame_renderer.h"
 #include "hud.h"
+#include "input_pump.h"
 #include "kiosk_mode.h"
 #include "platform/error.h"
 #include "platform/image/image_io.h"
@@ -90,7 +91,21 @@ class Kiosk {
   void write_pending_snapshots();
   void save_image(const Image& img, const std::string& path, const char* what);
   void note(const std::string& message, std::int64_t now, double seconds);
-  Scene current_scene() const { return view_.view().scene_for(view_.controls(), present_->width(), present_->height()); }
+  // The view at the size of the image region (the whole display, or the region a mode leaves the image).
+  Scene current_scene() const {
+    const KioskMode::ImageRegion r = image_region();
+    return view_.view().scene_for(view_.controls(), r.w, r.h);
+  }
+  KioskMode::ImageRegion image_region() const {
+    const int w = std::max(1, present_->width()), h = std::max(1, present_->height());
+    return mode_ ? mode_->image_region(w, h) : KioskMode::ImageRegion{0, 0, w, h};
+  }
+  // A still view still shows HUD and message changes (H, a pick's result, a message running out): the image
+  // already in the texture is composited again with the overlays, nothing is rendered.
+  std::string overlay_key(std::int64_t now) const {
+    return std::string(hud_visible_ ? "hud|" : "-|") + (now < message_until_ns_ ? message_ : "");
+  }
+  void recomposite();
   HudModel hud_model() const;
   void dump_state() const;
   int refine_frames() const { return std::max(cfg_.refine_frames, view_.view().base().quality.frames); }
@@ -103,6 +118,7 @@ class Kiosk {
   std::unique_ptr<FrameRenderer> renderer_;
   std::unique_ptr<PresentStage> present_;
   std::unique_ptr<KioskMode> mode_;  // --study: the case scenes, locked controls, the study screens
+  InputPump input_;  // the renderer works on its worker while the display's input is read (and stamped) here
   std::unique_ptr<StateSaver> saver_;
   // Control sources, polled in this order each loop.
   KeyboardMouseSource* keyboard_ = nullptr;
@@ -123,6 +139,7 @@ class Kiosk {
   int bad_frames_ = 0;  // frames in a row the renderer refused (see the main loop)
   std::string message_;
   std::int64_t message_until_ns_ = 0;
+  std::string presented_overlay_;  // overlay_key() of what is on screen
 };
 
 void Kiosk::note(const std::string& message, std::int64_t now, double seconds) {
@@ -167,7 +184,8 @@ void Kiosk::load_scene() {
   const Vec3 stenosis = first_run_focus_point();
   const bool first_run = cfg_.scene_path.empty() && !mode_ && scene.volume.source == "phantom:ct-angiography" &&
                          !scene.lens.focus_mm;  // the first run focuses on the stenosis
-  view_.load(scene, volume_, present_->width(), present_->height(), first_run ? &stenosis : nullptr);
+  const KioskMode::ImageRegion ir = image_region();
+  view_.load(scene, volume_, ir.w, ir.h, first_run ? &stenosis : nullptr);
   renderer_->set_volume(volume_);
   spdlog::info("scene {}: volume {} ({}x{}x{}), {} materials", scene.origin, volume_.source, volume_.dims.x,
                volume_.dims.y, volume_.dims.z, scene.tf.materials.size());
@@ -270,8 +288,9 @@ void Kiosk::pick_focus(std::int64_t now) {
   RenderParams full = build_render_params(s, volume_);
   const TransferTable& table = renderer_->table_for(s, volume_);
   KeyboardMouse& keys = keyboard_->keys();
-  float px = 0.5f * float(present_->width()), py = 0.5f * float(present_->height());
-  if (keys.pick_at_pointer()) px = float(keys.pick_x()), py = float(keys.pick_y());
+  const KioskMode::ImageRegion ir = image_region();
+  float px = 0.5f * float(ir.w), py = 0.5f * float(ir.h);
+  if (keys.pick_at_pointer()) px = float(keys.pick_x() - ir.x), py = float(keys.pick_y() - ir.y);
   keys.clear_pick();
   const float d = pick_focus_depth(full, volume_, table, px, py, float(cfg_.pick_threshold));
   if (d > 0 && view_.controls().set("focus_distance", d)) view_.mark_changed(now);
@@ -280,9 +299,10 @@ void Kiosk::pick_focus(std::int64_t now) {
 
 void Kiosk::render_frame(std::int64_t now) {
   const int dw = present_->width(), dh = present_->height();
+  const KioskMode::ImageRegion ir = image_region();
   const bool moving = view_.moving(now, cfg_.settle_ms);
   level_ = renderer_->level(moving);
-  const int w = std::max(16, int(std::lround(dw * level_.scale))), h = std::max(16, int(std::lround(dh * level_.scale)));
+  const int w = std::max(16, int(std::lround(ir.w * level_.scale))), h = std::max(16, int(std::lround(ir.h * level_.scale)));
   const FrameRequest request = view_.request(w, h, moving, frames_);
   RenderedFrame f = renderer_->render(request, level_, volume_, present_->presenter());
   params_ = f.params;
@@ -298,10 +318,23 @@ void Kiosk::render_frame(std::int64_t now) {
   if (view_.converged() || view_.sweeping()) write_pending_snapshots();
   HudModel m;
   if (hud_visible_) m = hud_model(), m.refine_frames = refine;
-  present_->compose(hud_visible_ ? &m : nullptr, last_frame_ns_ ? double(now - last_frame_ns_) * 1e-9 : 1.0 / 60,
-                    [&] {
-                      if (mode_) mode_->draw(dw, dh, now);
+  present_->compose({ir.x, ir.y, ir.w, ir.h}, hud_visible_ ? &m : nullptr,
+                    last_frame_ns_ ? double(now - last_frame_ns_) * 1e-9 : 1.0 / 60, [&] {
+                      if (mode_) mode_->draw(dw, dh, now_ns());  // on display from now (after the render)
                     });
+  presented_overlay_ = overlay_key(now_ns());
+}
+
+// The last image again with the overlays as they are now (HUD, message, the mode's screen): no render.
+void Kiosk::recomposite() {
+  const KioskMode::ImageRegion ir = image_region();
+  HudModel m;
+  if (hud_visible_) m = hud_model(), m.refine_frames = refine_frames();
+  present_->compose({ir.x, ir.y, ir.w, ir.h}, hud_visible_ ? &m : nullptr, 1.0 / 60, [&] {
+    if (mode_) mode_->draw(present_->width(), present_->height(), now_ns());
+  });
+  present_->present();
+  presented_overlay_ = overlay_key(now_ns());
 }
 
 // Timings of a presented frame.
@@ -401,7 +434,8 @@ void Kiosk::start_sources(std::int64_t start) {
       [this](std::int64_t t) {
         if (demo_) demo_->user_activity(t);
       });
-  keys->keys().set_pan_scale(2.0 * view_.view().radius_mm() / std::max(1, present_->height()));
+  keys->keys().set_pan_scale(2.0 * view_.view().radius_mm() / image_region().h);
+  keys->set_pump(&input_);
   keyboard_ = keys.get();
   sources_.push_back(std::move(keys));
   HubSourceOptions hub;
@@ -430,6 +464,7 @@ int Kiosk::run() {
   backend_ = resolve_backend(cfg_.backend);
   renderer_ = std::make_unique<FrameRenderer>(backend_, cfg_.target_frame_ms, float(cfg_.min_scale),
                                               float(cfg_.max_step_factor));
+  renderer_->set_runner([this](const std::function<void()>& work) { input_.run(present_->display(), work); });
   start_mode();  // a bad study or case scene is an error now, before the display opens
   if (!opt_.frames_out_dir.empty()) {  // --save-frames DIR: made here (with its parents) rather than refused
     std::error_code ec;
@@ -497,7 +532,7 @@ int Kiosk::run() {
     bool quit = false;
     for (const auto& source : sources_) {
       std::vector<SourcedEvent> events;
-      source->poll(now, view_.converged(), events);
+      source->poll(now, view_.converged() && (!mode_ || mode_->settled(now)), events);
       for (const SourcedEvent& e : events) handle(e.event, e.from_user);
       if (source.get() == keyboard_ && keyboard_->keys().quit_requested()) {
         quit = true;
@@ -511,6 +546,7 @@ int Kiosk::run() {
     if (mode_) {  // the case clock; the next case's scene (its clock waits until that image has converged)
       mode_->tick(now, view_.converged());
       mode_->observe(view_.controls(), now);
+      if (mode_->screen_changed()) recomposite();  // "answer recorded" at once, before a slow load or frame
       if (mode_->take_scene_change()) {
         load_scene();
         view_.restart_still(now, cfg_.settle_ms);
@@ -520,10 +556,8 @@ int Kiosk::run() {
     if (view_.converged()) write_pending_snapshots();
     // 3. Render and present, or idle.
     const bool idle = view_.converged() && snapshots_pending_ == 0 && !view_.sweeping();
-    if (idle && mode_ && mode_->needs_redraw(now)) {  // the mode's screen changed over a frozen image
-      present_->compose(nullptr, 0, [&] { mode_->draw(present_->width(), present_->height(), now); });
-      present_->present();
-    }
+    if (idle && mode_ && mode_->needs_redraw(now)) recomposite();  // the mode's screen changed, image frozen
+    if (idle && overlay_key(now) != presented_overlay_) recomposite();  // HUD or message changed, view still
     if (idle) {
       if (auto_exit && script_->finished()) {
         exited_converged = true;
@@ -535,6 +569,7 @@ int Kiosk::run() {
         if (const double s = source->seconds_until_due(now); s >= 0) timeout = std::min(timeout, s);
       if (watchdog.max_wait_s() >= 0) timeout = std::min(timeout, watchdog.max_wait_s());
       if (saver_ && saver_->enabled()) timeout = std::min(timeout, cfg_.state_debounce_ms * 1e-3);
+      if (message_until_ns_ > now) timeout = std::min(timeout, double(message_until_ns_ - now) * 1e-9);  // clear it
       if (timeout > 0) present_->display().wait_events(timeout);
     } else {
       try {

@@ -48,6 +48,21 @@ class KioskMode {
   // drawn without the volume behind it).
   virtual bool hud_allowed() const = 0;
   virtual bool shows_image() const { return true; }
+  // Where the rendered image goes in a w x h framebuffer (top-left origin): the whole of it, or a region the
+  // mode's screens surround but never cover (the reader study's image at its image_aspect).
+  struct ImageRegion {
+    int x = 0, y = 0, w = 1, h = 1;
+  };
+  virtual ImageRegion image_region(int w, int h) const { return {0, 0, w, h}; }
+  // True when what the mode shows has changed since it last drew: the kiosk presents it at once (before a
+  // slow load or frame), e.g. the study's "answer recorded".
+  virtual bool screen_changed() const { return false; }
+  // Whether a script's `converged` may act now: the mode's screen is on display and steady (a scripted
+  // reader answers what it sees, as a person would).
+  virtual bool settled(std::int64_t now_ns) const {
+    (void)now_ns;
+    return true;
+  }
 
   // Lines for the state dump (--dump-state): the mode's own state.
   virtual void describe(std::function<void(const std::string& key, const std::string& value)> add) const {

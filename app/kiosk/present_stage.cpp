@@ -7,9 +7,9 @@ PresentStage::PresentStage(std::unique_ptr<Display> display, double hud_font_px,
     : display_(std::move(display)), presenter_(std::make_unique<GlPresenter>()),
       hud_(std::make_unique<Hud>(hud_font_px, hud_font)), keep_screenshot_(keep_screenshot) {}
 
-void PresentStage::compose(const HudModel* hud, double dt_s, const std::function<void()>& overlay) {
+void PresentStage::compose(const Region& r, const HudModel* hud, double dt_s, const std::function<void()>& overlay) {
   const int w = width(), h = height();
-  presenter_->draw(display_->framebuffer(), w, h);
+  presenter_->draw(display_->framebuffer(), w, h, r.x, r.y, r.w, r.h);
   if (hud) hud_->draw(*hud, w, h, dt_s);
   if (overlay) overlay();
   // A screenshot is the framebuffer before the swap (afterwards its contents are undefined).

@@ -26,8 +26,12 @@ class PresentStage {
   int width() const { return display_->width(); }
   int height() const { return display_->height(); }
 
-  // Draws the current texture; then the HUD (when `hud` is set) and `overlay` (a mode's screens) over it.
-  void compose(const HudModel* hud, double dt_s, const std::function<void()>& overlay);
+  // Draws the current texture into the region (x, y, w, h) of the framebuffer (top-left origin; the rest
+  // black); then the HUD (when `hud` is set) and `overlay` (a mode's screens) over it.
+  struct Region {
+    int x = 0, y = 0, w = 1, h = 1;
+  };
+  void compose(const Region& image, const HudModel* hud, double dt_s, const std::function<void()>& overlay);
   void present() { display_->present(); }
   // The last composed framebuffer (HUD included) as an image, or an empty one when none was kept.
   bool has_screenshot() const { return !screenshot_.empty(); }

@@ -1,5 +1,7 @@
 #include "study_kiosk_mode.h"
 
+#include <algorithm>
+
 #include "study_mode.h"
 
 namespace fdvr {
@@ -24,6 +26,12 @@ class StudyKioskMode : public KioskMode {
   bool needs_redraw(std::int64_t now) const override { return study_.needs_redraw(now); }
   double seconds_until_due(std::int64_t now) const override { return study_.seconds_until_due(now); }
   bool hud_allowed() const override { return study_.hud_allowed(); }
+  ImageRegion image_region(int w, int h) const override {
+    const PixelRect p = study_.layout(w, h).image;
+    return {int(p.x0), int(p.y0), std::max(1, int(p.width())), std::max(1, int(p.height()))};
+  }
+  bool screen_changed() const override { return study_.screen_changed(); }
+  bool settled(std::int64_t now) const override { return study_.settled(now); }
 
  private:
   static StudyModeOptions options(const StudyLaunch& l) {

@@ -42,6 +42,7 @@ std::string case_scene_text(const study::Case& c, const std::string& study_path,
 }
 
 constexpr const char* kOwnControls[] = {"study.show", "study.pointer_u", "study.pointer_v", "study.click",
+                                        "study.screen_x", "study.screen_y", "study.tap",
                                         "study.author.select", "study.author.mark", "study.author.clear",
                                         "study.author.circle", "study.author.trial", "study.author.new",
                                         "study.author.update", "study.author.delete"};
@@ -163,6 +164,21 @@ bool StudyMode::intercept(const ControlEvent& e) {
     dirty_ = true;
     return true;
   }
+  if (n == "study.screen_x" || n == "study.screen_y") {
+    double& p = n == "study.screen_x" ? screen_x_ : screen_y_;
+    p = std::clamp(e.change == ControlChange::Relative ? p + e.value : e.value, 0.0, 1.0);
+    return true;
+  }
+  if (n == "study.tap") {  // a left press (mouse or touch) at (screen_x, screen_y) of the window, as it came
+    if (!pressed(e) || fb_w_ <= 0 || fb_h_ <= 0) return true;
+    UiEvent u{UiEvent::ButtonDown};
+    u.key = 0;
+    u.x = screen_x_ * fb_w_;
+    u.y = screen_y_ * fb_h_;
+    u.time_ns = e.time_ns;
+    on_ui_event(u, fb_w_, fb_h_);
+    return true;
+  }
   if (stage_ == Stage::Author) {
     if (n.rfind("study.", 0) == 0) {
       author_action(e);
@@ -171,7 +187,7 @@ bool StudyMode::intercept(const ControlEvent& e) {
     return false;  // the author has the whole kiosk
   }
   if (n == "study.yes" || n == "study.no" || n == "study.next" || n == "study.show" || n == "study.click") {
-    if (pressed(e)) press(n.substr(6), e.time_ns);
+    if (pressed(e) && accepts(e.time_ns, false, n)) press(n.substr(6), e.time_ns);
     return true;
   }
   if (n.rfind("study.", 0) == 0) return true;  // author controls outside author mode: nothing to do
@@ -221,6 +237,13 @@ void StudyMode::press(const std::string& what, std::int64_t ns) {
   }
   if (!session_) return;
   const double t = clock(ns);
+  const Phase before = session_->phase();
+  const int done_before = session_->cases_done();
+  const bool late = (before == Phase::Viewing || before == Phase::Marking) && session_->time_left(t) <= 0;
+  struct Ack {  // whatever ended the case below, say so at once
+    StudyMode* m; Phase before; int done; bool late; std::int64_t ns;
+    ~Ack() { m->acknowledge(before, done, late, ns); }
+  } ack{this, before, done_before, late, ns};
   switch (session_->phase()) {
     case Phase::Question:
       if (what == "show" || what == "next") show_pending_ = true;  // shown once the image has converged
@@ -255,7 +278,16 @@ void StudyMode::tick(std::int64_t now_ns, bool view_converged) {
   if (!view_ready_ && view_converged) dirty_ = true;
   view_ready_ = view_converged;
   if (!session_) return;
-  if (session_->tick(t)) dirty_ = true;
+  if (ack_active_ && now_ns >= ack_until_ns_) {  // the acknowledgement has been seen: the next screen
+    ack_active_ = false;
+    dirty_ = true;
+  }
+  const Phase before = session_->phase();
+  const int done_before = session_->cases_done();
+  if (session_->tick(t)) {
+    dirty_ = true;
+    acknowledge(before, done_before, true, now_ns);
+  }
   if (show_pending_ && session_->phase() == Phase::Question && view_ready_ && !scene_change_) {
     const study::Case* c = session_->current_case();
     if (c && c->id == loaded_case_) {
@@ -269,12 +301,32 @@ void StudyMode::tick(std::int64_t now_ns, bool view_converged) {
   if (session_->phase() != Phase::Question) show_pending_ = false;
 }
 
+void StudyMode::acknowledge(Phase before, int done_before, bool timed_out, std::int64_t ns) {
+  if (!session_ || session_->cases_done() == done_before) return;
+  if (!timed_out) ack_text_ = "Answer recorded.";
+  else if (before == Phase::Marking) ack_text_ = "Time is up.\nYour \"yes\" is recorded; no point was marked.";
+  else ack_text_ = "Time is up.\nNo answer was given for this case.";
+  ack_active_ = true;
+  ack_until_ns_ = ns + std::int64_t(kAcknowledgeS * 1e9);
+  dirty_ = true;
+  spdlog::info("study: {} ({} of {} cases done)", ack_text_.substr(0, ack_text_.find('\n')), session_->cases_done(),
+               session_->cases_total());
+}
+
 double StudyMode::seconds_until_due(std::int64_t now_ns) const {
   if (!session_) return 1.0;
+  if (ack_active_) return std::clamp(double(ack_until_ns_ - now_ns) * 1e-9, 0.0, 1.0);
+  double due = 1.0;
   const Phase ph = session_->phase();
-  if (ph != Phase::Viewing && ph != Phase::Marking) return show_pending_ ? 0.05 : 1.0;
-  const double t = std::max(last_t_, double(now_ns) * 1e-9);
-  return std::clamp(std::min(session_->time_left(t), 0.25), 0.0, 0.25);
+  if (ph != Phase::Viewing && ph != Phase::Marking) {
+    due = show_pending_ ? 0.05 : 1.0;
+  } else {
+    const double t = std::max(last_t_, double(now_ns) * 1e-9);
+    due = std::clamp(std::min(session_->time_left(t), 0.25), 0.0, 0.25);
+  }
+  const std::int64_t guard_end = drawn_since_ns_ + std::int64_t(kPointerGuardS * 1e9);  // settled() from then
+  if (now_ns < guard_end) due = std::min(due, double(guard_end - now_ns) * 1e-9);
+  return due;
 }
 
 bool StudyMode::needs_redraw(std::int64_t now_ns) const {
@@ -287,14 +339,60 @@ bool StudyMode::needs_redraw(std::int64_t now_ns) const {
 
 void StudyMode::draw(int w, int h, std::int64_t now_ns) {
   draw_study_screen(screen(w, h, now_ns), w, h);
+  mark_drawn(w, h, now_ns);
+}
+
+void StudyMode::mark_drawn(int w, int h, std::int64_t now_ns) {
+  fb_w_ = w;
+  fb_h_ = h;
   dirty_ = false;
   last_draw_ns_ = now_ns;
+  const std::string key = screen_key();
+  if (key != drawn_key_) {
+    if (ack_active_) spdlog::info("study: acknowledgement on screen {:.0f} ms after the case ended", std::max(0.0, double(now_ns - (ack_until_ns_ - std::int64_t(kAcknowledgeS * 1e9))) * 1e-6));
+    drawn_key_ = key;
+    drawn_since_ns_ = now_ns;
+  }
 }
+
+std::string StudyMode::screen_key() const {
+  // What a press means: the stage, the phase and the case (with its place in the order, for a study that
+  // shows one case twice). Messages, the clock bar and the crosshair change nothing a press means.
+  std::string k = std::to_string(int(stage_));
+  if (ack_active_) return k + "/ack/" + std::to_string(session_ ? session_->cases_done() : 0);
+  if (stage_ == Stage::Session && session_) {
+    k += "/" + std::to_string(int(session_->phase())) + "/" + std::to_string(session_->cases_done());
+    if (const study::Case* c = session_->current_case()) k += "/" + c->id;
+  }
+  return k;
+}
+
+bool StudyMode::accepts(std::int64_t t_ns, bool pointer, const std::string& what) const {
+  if (stage_ == Stage::Author) return true;
+  std::string why;
+  if (ack_active_) why = "the case before has just ended (\"" + ack_text_.substr(0, ack_text_.find('\n')) + "\" is on display)";
+  else if (screen_key() != drawn_key_) why = "its screen was not on display yet";
+  else if (t_ns < drawn_since_ns_) why = "it came before its screen was on display";
+  else if (pointer && t_ns < drawn_since_ns_ + std::int64_t(kPointerGuardS * 1e9))
+    why = "it came within " + std::to_string(int(kPointerGuardS * 1000)) + " ms of a screen change (double-click guard)";
+  if (why.empty()) return true;
+  spdlog::info("study: ignored {} at {:.3f} s: {}", what, double(t_ns) * 1e-9, why);
+  return false;
+}
+
+StudyLayout StudyMode::layout(int w, int h) const { return study_layout(w, h, study_.image_aspect); }
 
 StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
   StudyScreen s;
-  const float W = float(w), H = float(h);
-  auto px = [&](const study::ScreenPoint& p) { return std::array<float, 2>{float(p.u) * W, float(p.v) * H}; };
+  s.layout = layout(w, h);
+  const StudyLayout& L = s.layout;
+  auto px = [&](const study::ScreenPoint& p) {
+    std::array<float, 2> q;
+    image_to_pixel(L, p.u, p.v, &q[0], &q[1]);
+    return q;
+  };
+  auto pointer_px = [&] { return px({pointer_u_, pointer_v_}); };
+  auto button = [&](ButtonSlot slot, const char* id, const char* label) { return slot_button(L, slot, id, label); };
   if (now_ns < message_until_ns_) s.footer = message_;
 
   if (stage_ == Stage::Author) {
@@ -314,7 +412,7 @@ StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
       s.crosshair = p;
       if (mark_mm_per_px_ > 0) s.circle = std::array<float, 3>{p[0], p[1], float(0.5 * circle_mm_ / mark_mm_per_px_)};
     } else if (marking_) {
-      s.crosshair = std::array<float, 2>{float(pointer_u_) * W, float(pointer_v_) * H};
+      s.crosshair = pointer_px();
     }
     if (c && c->arrow) s.arrow = std::array<float, 4>{px(c->arrow->from)[0], px(c->arrow->from)[1], px(c->arrow->to)[0], px(c->arrow->to)[1]};
     return s;
@@ -322,7 +420,7 @@ StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
   if (stage_ == Stage::ReaderId) {
     s.title = "Reader study: " + study_.name;
     s.body = "Please type your reader ID (a pseudonym, not your name) and press Enter.\n\n" + reader_typed_ + "_";
-    s.buttons = bottom_buttons({{"next", "Start"}}, w, h);
+    s.buttons = {button(ButtonSlot::Centre, "next", "Start")};
     return s;
   }
   if (!session_) return s;
@@ -330,12 +428,17 @@ StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
   const study::Case* c = session_->current_case();
   const std::string progress = "Case " + std::to_string(std::min(session_->cases_done() + 1, session_->cases_total())) +
                                " of " + std::to_string(session_->cases_total());
+  if (ack_active_) {  // between cases: what happened, until the next screen can be trusted to be seen
+    s.title = progress;
+    s.body = ack_text_;
+    return s;
+  }
   switch (session_->phase()) {
     case Phase::Question:
       s.title = progress;
       s.body = c ? c->primary_question : "";
       if (show_pending_ || !view_ready_) s.body += "\n\n(preparing the image...)";
-      s.buttons = bottom_buttons({{"show", "Show image"}}, w, h);
+      s.buttons = {button(ButtonSlot::Centre, "show", "Show image")};
       s.footer = s.footer.empty() ? "Space / Enter / Next: show the image. The clock starts then." : s.footer;
       break;
     case Phase::Viewing:
@@ -344,11 +447,11 @@ StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
       const bool marking = session_->phase() == Phase::Marking;
       s.banner = marking ? c->secondary_question : c->primary_question;
       if (marking) {
-        s.buttons = bottom_buttons({{"no", "No (N)"}}, w, h);
-        s.crosshair = std::array<float, 2>{float(pointer_u_) * W, float(pointer_v_) * H};
+        s.buttons = {button(ButtonSlot::Right, "no", "No (N)")};  // where No was: never where Yes was
+        s.crosshair = pointer_px();
         if (s.footer.empty()) s.footer = "Click or tap the point (arrows move the crosshair, Enter clicks). N: change to no.";
       } else {
-        s.buttons = bottom_buttons({{"yes", "Yes (Y)"}, {"no", "No (N)"}}, w, h);
+        s.buttons = {button(ButtonSlot::Left, "yes", "Yes (Y)"), button(ButtonSlot::Right, "no", "No (N)")};
         if (s.footer.empty() && c->trial == study::TrialType::Interactive)
           s.footer = "Interactive: focus F/V or the knob, aperture A/Z, material [ ] and its blur B or the knobs";
       }
@@ -359,7 +462,7 @@ StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
     case Phase::Rest:
       s.title = progress;
       s.body = "Rest. Continue when you are ready.";
-      s.buttons = bottom_buttons({{"next", "Continue"}}, w, h);
+      s.buttons = {button(ButtonSlot::Centre, "next", "Continue")};
       break;
     case Phase::Finished:
       s.body = "Thank you. All " + std::to_string(session_->cases_total()) + " cases are done.";
@@ -372,10 +475,14 @@ StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
 bool StudyMode::on_ui_event(const UiEvent& u, int w, int h) {
   const bool down = u.type == UiEvent::KeyDown, key = down || u.type == UiEvent::KeyRepeat;
   const bool ctrl = u.mods & keys::ModControl, shift = u.mods & keys::ModShift;
+  bool in_image = false;  // the pointer is over the case image (study_layout.h): only there it marks
   if (u.type == UiEvent::PointerMove || u.type == UiEvent::ButtonDown) {
     if (w > 0 && h > 0) {
-      pointer_u_ = std::clamp(u.x / w, 0.0, 1.0);
-      pointer_v_ = std::clamp(u.y / h, 0.0, 1.0);
+      double iu, iv;
+      pixel_to_image(layout(w, h), u.x, u.y, &iu, &iv);
+      in_image = iu >= 0 && iu <= 1 && iv >= 0 && iv <= 1;
+      pointer_u_ = std::clamp(iu, 0.0, 1.0);
+      pointer_v_ = std::clamp(iv, 0.0, 1.0);
       pointer_seen_ = true;
     }
   }
@@ -448,17 +555,26 @@ bool StudyMode::on_ui_event(const UiEvent& u, int w, int h) {
   }
   if (u.type == UiEvent::ButtonDown) {
     if (u.key == 2) return false;  // middle click: pick-to-focus (interactive trials; refused otherwise)
+    if (u.key != 0) return true;
     for (const StudyButton& b : screen(w, h, u.time_ns).buttons)
-      if (b.contains(u.x, u.y)) return press(b.id, u.time_ns), true;
-    if (ph == Phase::Marking && u.key == 0) click_at(pointer_u_, pointer_v_, u.time_ns);
+      if (b.contains(u.x, u.y)) {
+        if (accepts(u.time_ns, true, "the " + b.id + " button")) press(b.id, u.time_ns);
+        return true;
+      }
+    if (ph == Phase::Marking && in_image && accepts(u.time_ns, true, "a marking click"))
+      click_at(pointer_u_, pointer_v_, u.time_ns);
     return true;
   }
   if (u.type == UiEvent::ButtonUp || u.type == UiEvent::Scroll) return true;
   if (!key) return u.type == UiEvent::KeyUp;
   if (u.key == keys::Escape) return false;  // the kiosk quits; the session resumes next time
-  if (down && u.key == 'Y') return press("yes", u.time_ns), true;
-  if (down && u.key == 'N') return press("no", u.time_ns), true;
-  if (down && (u.key == keys::Space || u.key == keys::Enter)) return press(ph == Phase::Marking ? "click" : "next", u.time_ns), true;
+  auto key_press = [&](const char* what) {
+    if (accepts(u.time_ns, false, std::string("key ") + what)) press(what, u.time_ns);
+    return true;
+  };
+  if (down && u.key == 'Y') return key_press("yes");
+  if (down && u.key == 'N') return key_press("no");
+  if (down && (u.key == keys::Space || u.key == keys::Enter)) return key_press(ph == Phase::Marking ? "click" : "next");
   if (ph == Phase::Marking) {
     const double step = shift ? 0.05 : 0.01;
     switch (u.key) {

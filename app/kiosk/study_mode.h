@@ -16,6 +16,8 @@
 //   study.show (trigger)                 show the image (question screen)
 //   study.pointer_u, study.pointer_v     crosshair position, 0..1 of the image (set or add)
 //   study.click (trigger)                click at the crosshair (marking; author mode: same as author.mark)
+//   study.screen_x, study.screen_y       a window point, 0..1 of the framebuffer (set or add)
+//   study.tap (trigger)                  a left mouse press / touch there, exactly as one from the display
 //   study.author.select                  select case i (set) or step (add); loads its scene
 //   study.author.mark (trigger)          the expert's mark at the crosshair     study.author.clear: no mark
 //   study.author.circle                  tolerance circle diameter, mm (set or add)
@@ -86,6 +88,24 @@ class StudyMode {
   double seconds_until_due(std::int64_t now_ns) const;
   bool needs_redraw(std::int64_t now_ns) const;
   void draw(int w, int h, std::int64_t now_ns);
+  // What draw() records without drawing (tests): the screen on display since `now_ns`, unless unchanged.
+  void mark_drawn(int w, int h, std::int64_t now_ns);
+  // Where the study's screens put the image (at the study's image_aspect), the bands and the buttons.
+  StudyLayout layout(int w, int h) const;
+
+  // Pointer presses (mouse, touch) within this long after a screen change are ignored: the second click of
+  // a double-click belongs to the screen before.
+  static constexpr double kPointerGuardS = 0.5;
+  // After a case ends, "Answer recorded" / "Time is up" stays this long at least (and until the kiosk has
+  // drawn the next screen); no input counts for the next case before its question is on display.
+  static constexpr double kAcknowledgeS = 1.0;
+  // True when what a press means has changed since the last draw: the kiosk presents the study screen at
+  // once (before loading or rendering the next case), so the reader sees the acknowledgement.
+  bool screen_changed() const { return screen_key() != drawn_key_; }
+  // Also past the pointer guard: a script's `converged` (a scripted reader) acts on a screen as a person can.
+  bool settled(std::int64_t now_ns) const {
+    return !ack_active_ && !screen_changed() && now_ns >= drawn_since_ns_ + std::int64_t(kPointerGuardS * 1e9);
+  }
 
   bool hud_allowed() const { return opt_.author; }
   bool session_finished() const;
@@ -98,6 +118,10 @@ class StudyMode {
   void press(const std::string& what, std::int64_t ns);  // show / yes / no / next / click
   void click_at(double u, double v, std::int64_t ns);
   const study::Case* shown_case() const;
+  // A press is taken only for the screen on display when it happened (study_layout.h explains the guard).
+  std::string screen_key() const;
+  bool accepts(std::int64_t t_ns, bool pointer, const std::string& what) const;
+  void acknowledge(study::Phase before, int done_before, bool timed_out, std::int64_t ns);
   void note(const std::string& message, std::int64_t ns);
   // Author mode.
   void author_action(const ControlEvent& e);
@@ -122,6 +146,13 @@ class StudyMode {
   bool show_pending_ = false;
   double pointer_u_ = 0.5, pointer_v_ = 0.5;
   bool pointer_seen_ = false;     // a mouse/touch position is known
+  double screen_x_ = 0.5, screen_y_ = 0.5;  // study.tap's window point
+  int fb_w_ = 0, fb_h_ = 0;       // the framebuffer of the last draw (study.tap)
+  std::string drawn_key_;         // screen_key() of the screen on display ...
+  std::int64_t drawn_since_ns_ = 0;  // ... since then
+  bool ack_active_ = false;       // "Answer recorded" / "Time is up" between two cases
+  std::string ack_text_;
+  std::int64_t ack_until_ns_ = 0;
   std::map<std::string, double> baseline_;  // interactive controls' last logged values
   bool baseline_valid_ = false;
   mutable bool dirty_ = true;
