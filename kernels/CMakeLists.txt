@@ -13,7 +13,8 @@ target_include_directories(focusdvr_kernels_common PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(focusdvr_kernels_common PRIVATE OpenMP::OpenMP_CXX)
 
 if(FOCUSDVR_CUDA)
-  add_library(focusdvr_cuda STATIC render_cuda.cu)
+  # The kernel variants are split over translation units (timed, counting) so they compile in parallel.
+  add_library(focusdvr_cuda STATIC render_cuda.cu render_cuda_launch.cu render_cuda_count.cu cuda_green_context.cu)
   target_link_libraries(focusdvr_cuda PUBLIC focusdvr_kernels_common CUDA::cudart_static)
   target_compile_options(focusdvr_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo>)
   target_compile_definitions(focusdvr_cuda PUBLIC FOCUSDVR_HAVE_CUDA=1)

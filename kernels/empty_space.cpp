@@ -6,7 +6,7 @@
 
 namespace fdvr {
 
-void EmptySpaceMap::build_minmax(const Volume& v) {
+void EmptySpaceMap::build_minmax(const Volume& v, float slack) {
   valid_ = false;
   bricks_ = {(v.dims.x + kBrickSize - 1) / kBrickSize, (v.dims.y + kBrickSize - 1) / kBrickSize,
              (v.dims.z + kBrickSize - 1) / kBrickSize};
@@ -30,8 +30,8 @@ void EmptySpaceMap::build_minmax(const Volume& v) {
               hi = std::max(hi, x);
             }
         size_t b = (size_t(bz) * size_t(bricks_.y) + size_t(by)) * size_t(bricks_.x) + size_t(bx);
-        lo_[b] = lo;
-        hi_[b] = hi;
+        lo_[b] = lo - slack;
+        hi_[b] = hi + slack;
       }
 }
 

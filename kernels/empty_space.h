@@ -48,14 +48,16 @@ FDVR_HD FDVR_INLINE int brick_distance(const SkipGridView& g, Vec3 x) {
   return d > out ? d : out;
 }
 
-// Ray parameter where the ray leaves the brick that holds index position x (the brick's cell box).
-FDVR_HD FDVR_INLINE float brick_exit(Vec3 x, Vec3 origin, Vec3 dir, float t_now) {
+// Ray parameter where the ray leaves the brick that holds index position x (the brick's cell box), or with
+// `grow` = k > 0 the block of (2k + 1)^3 bricks centred on it: every brick of that block lies within Chebyshev
+// distance k of x's brick, which is what lets a ray jump k bricks further when the nearest visible brick is far.
+FDVR_HD FDVR_INLINE float brick_exit(Vec3 x, Vec3 origin, Vec3 dir, float t_now, int grow = 0) {
   float t_exit = 3.0e38f;
   for (int a = 0; a < 3; ++a) {
     float d = dir[a];
     if (fabsf(d) < 1e-20f) continue;
     float b = floorf((x[a] + 0.5f) * (1.f / kBrickSize));
-    float face = (d > 0.f ? (b + 1.f) : b) * float(kBrickSize) - 0.5f;
+    float face = (d > 0.f ? (b + 1.f + float(grow)) : b - float(grow)) * float(kBrickSize) - 0.5f;
     float t = (face - origin[a]) / d;
     t_exit = minf(t_exit, t);
   }
@@ -64,7 +66,9 @@ FDVR_HD FDVR_INLINE float brick_exit(Vec3 x, Vec3 origin, Vec3 dir, float t_now)
 
 class EmptySpaceMap {
  public:
-  void build_minmax(const Volume& v);      // once per volume
+  // Once per volume. `slack` widens every brick's value range (a GPU texture that stores the volume quantized can
+  // return values up to one quantum outside the float voxels' range; the brick must still count as visible then).
+  void build_minmax(const Volume& v, float slack = 0.f);
   // Visibility and brick distances for a TF. Returns the build time in milliseconds (the bench reports it: it
   // runs on every TF change).
   double build_occupancy(const TransferTable& t);

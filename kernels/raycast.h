@@ -152,6 +152,17 @@ FDVR_HD FDVR_INLINE Vec3 kernel_offset(int e, int n, Vec3 pr, Vec3 pu) {
   return pr * (float(i) - half) + pu * (half - float(j));
 }
 
+// Bricks a DoF kernel can reach over a stretch of ray whose ends have kernel sizes n_a and n_b, the far end at
+// camera depth Lp_far. n over the stretch is largest at one of its ends (the CoC falls towards the focus band and
+// grows beyond it), and a kernel point's offset per axis is at most (n - 1) * axis_reach * Lp (axis_reach: half the
+// largest |right_a| + |up_a| of one pixel at unit depth, in voxels), largest at the far end; a point within r voxels
+// per axis of a position in brick b lies in a brick at most ceil(r / kBrickSize) from b.
+FDVR_HD FDVR_INLINE int dof_reach_bricks(int n_a, int n_b, float Lp_far, float axis_reach) {
+  const int n = n_a > n_b ? n_a : n_b;
+  if (n <= 1) return 0;
+  return int(ceilf(float(n - 1) * axis_reach * Lp_far * (1.f / kBrickSize)));
+}
+
 template <class Sampler, KernelSampling K, bool Dof, bool Tfbb, bool Shade, bool CountStats>
 FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferTableView& tf,
                       const SamplingTables& tabs, const SkipGridView& skip, int px, int py, RayCounters& cnt) {
@@ -193,10 +204,20 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
     Mwc rng = make_ray_rng(pixel, p.frame, p.seed);
     KernelWindow window;
     Vec3 kr{}, ku{};  // index-space image-plane axes scaled by the pixel pitch
+    float axis_reach = 0.f;  // see dof_reach_bricks
     if constexpr (kBlur) {
       kr = p.patient_to_index.vector(p.camera.right) * p.camera.pixel_pitch;
       ku = p.patient_to_index.vector(p.camera.up) * p.camera.pixel_pitch;
+      axis_reach = 0.5f * maxf(maxf(fabsf(kr.x) + fabsf(ku.x), fabsf(kr.y) + fabsf(ku.y)), fabsf(kr.z) + fabsf(ku.z));
     }
+    // In an empty brick that a DoF kernel can still reach from a visible one ("shell"), every sample first looks up
+    // its own brick: one whose brick is empty has opacity exactly 0 and the empty-space colour, so it needs no
+    // fetch and no TF lookup, and the image does not change.
+    bool shell = false;
+    auto sample_or_empty = [&](Vec3 xs, float dss) -> Sample {
+      if (shell && brick_distance(skip, xs) > 0) return {{p.empty_rgba.x, p.empty_rgba.y, p.empty_rgba.z}, 0.f, 1};
+      return sample_at<Sampler, Shade, CountStats>(p, vol, tf, xs, dss, cnt);
+    };
     // Segment boundaries come from the index alone, b(s) = (kf + s + jitter - 1/2) * step, so neighbouring
     // segments share their boundary float exactly and the lengths telescope to t1 - t0 even 10^4 steps out.
     const float shift = jitter - 0.5f;
@@ -223,27 +244,43 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
         // A straddling segment's clipped centre may sit in another brick than x: it must be empty too.
         if (centre_clipped && brick_distance(skip, ray.origin_i + ray.dir_i * (0.5f * (ca + cb))) == 0) d = 0;
         if (d > 0) {
-          // The brick is empty. Jump to its exit when no step until then can sample anything visible: without
-          // blur always; with DoF when the nearest visible brick lies beyond the kernel's reach at every depth up
-          // to the exit. The CoC falls towards the focus band and grows beyond it, so the reach over [t, t_exit]
-          // is largest at one of the two ends.
+          // The brick is empty. Jump past it when no step until then can sample anything visible: without blur
+          // always; with DoF when the nearest visible brick lies beyond the kernel's reach at every depth up to the
+          // exit (dof_reach_bricks). The jump goes on through every brick within Chebyshev distance k of this one
+          // while d - k still exceeds the reach: those are all empty and too far from anything visible.
           const float t_exit = brick_exit(x, ray.origin_i, ray.dir_i, t);
-          int reach_bricks = 0;
-          if constexpr (kBlur && Dof) {
-            const float pixel = maxf(length(kr), length(ku));
-            const float l0 = t * ray.cos_theta, l1 = t_exit * ray.cos_theta;
-            const int n1 = dof_blur_level(p.lens, l1);
-            const float r0 = n_depth > 1 ? (0.70710678f * float(n_depth - 1) + 1.f) * pixel * l0 : 0.f;
-            const float r1 = n1 > 1 ? (0.70710678f * float(n1 - 1) + 1.f) * pixel * l1 : 0.f;
-            reach_bricks = int(ceilf(maxf(r0, r1) * (1.f / kBrickSize)));
-          }
-          if (d > reach_bricks) {
-            float s_next = ceilf(t_exit / step - jitter - kf);
+          int reach = 0;
+          if constexpr (kBlur && Dof)
+            reach = dof_reach_bricks(n_depth, dof_blur_level(p.lens, t_exit * ray.cos_theta), t_exit * ray.cos_theta,
+                                     axis_reach);
+          if (d > reach) {
+            float t_jump = t_exit;
+            int k = d - 1 - reach;
+            if (k > 0) {
+              float t_far = brick_exit(x, ray.origin_i, ray.dir_i, t, k);
+              if constexpr (kBlur && Dof) {
+                // The reach may be larger at the far end of the longer jump: shrink k to what holds there too (a
+                // shorter jump's reach is at most the larger of the two ends already checked).
+                const int reach_far = dof_reach_bricks(n_depth, dof_blur_level(p.lens, t_far * ray.cos_theta),
+                                                       t_far * ray.cos_theta, axis_reach);
+                const int k_far = d - 1 - reach_far;
+                if (k_far < k) {
+                  k = k_far;
+                  t_far = k > 0 ? brick_exit(x, ray.origin_i, ray.dir_i, t, k) : t_exit;
+                }
+              }
+              t_jump = maxf(t_far, t_exit);
+            }
+            float s_next = ceilf(t_jump / step - jitter - kf);
             if (s_next > float(s)) s = int(s_next) - 1;
             continue;
           }
-        } else if (!centre_clipped) {
-          t_visible_until = brick_exit(x, ray.origin_i, ray.dir_i, t);
+          // Within the kernel's reach: march the brick without looking the grid up again at every step.
+          shell = true;
+          t_visible_until = t_exit;
+        } else {
+          shell = false;
+          if (!centre_clipped) t_visible_until = brick_exit(x, ray.origin_i, ray.dir_i, t);
         }
       }
       if constexpr (CountStats) ++cnt.steps;
@@ -252,9 +289,11 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
       if (!kDepthOnly || n_depth == 1) {
         // Without blur the ray's interval lies inside the crop box and clip planes (setup_ray), so the centre
         // needs no inside test; blurred rays also march through the margin outside.
-        if (cb > ca)
-          centre = sample_at<Sampler, Shade, CountStats, !kBlur>(p, vol, tf, ray.origin_i + ray.dir_i * (0.5f * (ca + cb)),
-                                                                 cb - ca, cnt);
+        if (cb > ca) {
+          const Vec3 xc = ray.origin_i + ray.dir_i * (0.5f * (ca + cb));
+          if (!shell || brick_distance(skip, xc) == 0)
+            centre = sample_at<Sampler, Shade, CountStats, !kBlur>(p, vol, tf, xc, cb - ca, cnt);
+        }
       }
       Sample out = centre;
       if constexpr (kBlur) {
@@ -272,7 +311,7 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
               for (int i = 0; i < n; ++i) {
                 Vec3 xk = x + kernel_offset(i * n + j, n, pr, pu);
                 if constexpr (CountStats) ++cnt.kernel_fetches;
-                Sample sk = sample_at<Sampler, Shade, CountStats>(p, vol, tf, xk, ds, cnt);
+                Sample sk = sample_or_empty(xk, ds);
                 csum = csum + sk.c;
                 asum += sk.a;
               }
@@ -285,14 +324,14 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
             else e = window.next(n, rng, tabs);
             Vec3 off = kernel_offset(e, n, pr, pu);
             if constexpr (CountStats) ++cnt.kernel_fetches;
-            Sample s1 = sample_at<Sampler, Shade, CountStats>(p, vol, tf, x + off, ds, cnt);
+            Sample s1 = sample_or_empty(x + off, ds);
             if constexpr (K == KernelSampling::StochasticNoReflection) {
               out.c = s1.c;
               out.a = s1.a;
             } else {
               // Central reflection: the point reflection of the kernel point through A'; RGBA averaged.
               if constexpr (CountStats) ++cnt.kernel_fetches;
-              Sample s2 = sample_at<Sampler, Shade, CountStats>(p, vol, tf, x - off, ds, cnt);
+              Sample s2 = sample_or_empty(x - off, ds);
               out.c = (s1.c + s2.c) * 0.5f;
               out.a = 0.5f * (s1.a + s2.a);
             }

@@ -3,16 +3,18 @@
 #include <cuda_runtime.h>
 
 #include <algorithm>
+#include <numeric>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
 
 #include "cuda_backend.h"
+#include "cuda_green_context.h"
+#include "cuda_raycast.cuh"
 #include "raycast.h"
 #include "renderer.h"
 #include "sampling_tables.h"
-#include "variant_dispatch.h"
 
 namespace fdvr {
 
@@ -22,44 +24,35 @@ void check(cudaError_t e, const char* what) {
   if (e != cudaSuccess) throw std::runtime_error(std::string("CUDA: ") + what + ": " + cudaGetErrorString(e));
 }
 
-struct CudaSampler {
-  cudaTextureObject_t tex = 0;
-  float scale = 1.f;  // 1 / downsampling factor when the volume did not fit (see downsample())
-  FDVR_HD float sample(Vec3 p) const {
-#ifdef __CUDA_ARCH__
-    return tex3D<float>(tex, (p.x + 0.5f) * scale, (p.y + 0.5f) * scale, (p.z + 0.5f) * scale);
-#else
-    (void)p;
-    return 0.f;  // never called on the host: the host uses CpuSampler
-#endif
-  }
-};
-
-template <KernelSampling K, bool Dof, bool Tfbb, bool Shade>
-__global__ void raycast_kernel(RenderParams p, CudaSampler vol, TransferTableView tf, SamplingTables tabs,
-                               SkipGridView skip, float4* frame, float4* sum, int accumulate) {
+// The renderer's own ceiling: the full-focus rays and steps with nothing but trilinear fetches. Four independent
+// fetches in flight per thread (separate sums) and a per-pixel step count instead of a shared atomic, so the
+// ceiling is bounded by the texture unit, not by one dependent chain or one contended address.
+__global__ void fetch_only_kernel(RenderParams p, CudaSampler vol, float* sink, uint32_t* steps) {
   int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
   if (x >= p.camera.width || y >= p.camera.height) return;
-  RayCounters cnt;
-  Vec4 c = cast_ray<CudaSampler, K, Dof, Tfbb, Shade, false>(p, vol, tf, tabs, skip, x, y, cnt);
-  size_t i = size_t(y) * size_t(p.camera.width) + size_t(x);
-  float4 v = make_float4(c.x, c.y, c.z, c.w);
-  frame[i] = v;
-  if (accumulate) {
-    float4 s = sum[i];
-    sum[i] = make_float4(s.x + v.x, s.y + v.y, s.z + v.z, s.w + v.w);
-  } else {
-    sum[i] = v;
+  Ray ray = setup_ray(p, x, y, false);
+  float s0 = 0.f, s1 = 0.f, s2 = 0.f, s3 = 0.f;
+  int s = 0;
+  if (ray.t1 > ray.t0) {
+    // The steps of cast_ray_fetch_only (raycast.h): t = (kf + s) * step while t <= t1.
+    const float kf = ceilf(ray.t0 / p.step_mm), st = p.step_mm;
+    for (; s + 3 < p.max_steps; s += 4) {
+      const float t3 = (kf + float(s + 3)) * st;
+      if (t3 > ray.t1) break;
+      s0 += vol.sample(ray.origin_i + ray.dir_i * ((kf + float(s)) * st));
+      s1 += vol.sample(ray.origin_i + ray.dir_i * ((kf + float(s + 1)) * st));
+      s2 += vol.sample(ray.origin_i + ray.dir_i * ((kf + float(s + 2)) * st));
+      s3 += vol.sample(ray.origin_i + ray.dir_i * t3);
+    }
+    for (; s < p.max_steps; ++s) {
+      const float t = (kf + float(s)) * st;
+      if (t > ray.t1) break;
+      s0 += vol.sample(ray.origin_i + ray.dir_i * t);
+    }
   }
-}
-
-__global__ void fetch_only_kernel(RenderParams p, CudaSampler vol, float* sink, unsigned long long* steps) {
-  int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
-  if (x >= p.camera.width || y >= p.camera.height) return;
-  uint64_t n = 0;
-  float s = cast_ray_fetch_only(p, vol, x, y, n);
-  sink[size_t(y) * size_t(p.camera.width) + size_t(x)] = s;
-  atomicAdd(steps, (unsigned long long)n);
+  const size_t i = size_t(y) * size_t(p.camera.width) + size_t(x);
+  sink[i] = (s0 + s1) + (s2 + s3);
+  steps[i] = uint32_t(s);
 }
 
 template <class T>
@@ -85,12 +78,19 @@ struct DeviceBuffer {
 
 class CudaRenderer final : public Renderer {
  public:
-  CudaRenderer() {
+  explicit CudaRenderer(int sm_limit) {
     std::string why;
     if (!cuda_device_present(&why)) throw std::runtime_error("no CUDA device: " + why);
     cudaDeviceProp prop{};
     check(cudaGetDeviceProperties(&prop, 0), "cudaGetDeviceProperties");
     name_ = prop.name;
+    if (sm_limit > 0) {
+      green_ = GreenContext::create(sm_limit);
+      stream_ = green_->stream();
+      name_ += " (green context: " + std::to_string(green_->sm_count()) + " of " +
+               std::to_string(green_->device_sm_count()) + " SMs)";
+    }
+    GreenScope scope(green_.get());
     HostSamplingTables t = build_sampling_tables(kMaxKernel);
     S_.upload(t.S.data(), t.S.size());
     P_.upload(t.P.data(), t.P.size());
@@ -98,14 +98,27 @@ class CudaRenderer final : public Renderer {
     check(cudaEventCreate(&stop_), "cudaEventCreate");
   }
   ~CudaRenderer() override {
+    GreenScope scope(green_.get());
     release_volume();
     cudaEventDestroy(start_);
     cudaEventDestroy(stop_);
+    S_.resize(0);
+    P_.resize(0);
+    tf_rgb_.resize(0);
+    tf_blur_.resize(0);
+    tf_alpha_.resize(0);
+    occupancy_.resize(0);
+    frame_.resize(0);
+    sum_.resize(0);
+    counters_.resize(0);
+    fetch_sink_.resize(0);
+    fetch_steps_.resize(0);
   }
   Backend backend() const override { return Backend::Cuda; }
   std::string device_name() const override { return name_; }
 
   void set_volume(const Volume& full) override {
+    GreenScope scope(green_.get());
     release_volume();
     // A volume larger than the GPU's free memory is rendered downsampled (box-averaged 2x, 4x, ...) with a
     // notice, never a failed allocation. FOCUSDVR_GPU_MEMORY_LIMIT_MB caps the memory considered (for tests).
@@ -115,24 +128,34 @@ class CudaRenderer final : public Renderer {
       free_bytes = std::min(free_bytes, size_t(std::strtoull(limit, nullptr, 10)) << 20);
     const size_t budget = free_bytes / 10 * 8;  // headroom for frame buffers and tables
     int factor = 1;
-    while (factor < 64 && full.voxel_count() / (size_t(factor) * factor * factor) * sizeof(float) > budget) factor *= 2;
+    while (factor < 64 && full.voxel_count() / (size_t(factor) * factor * factor) * sizeof(uint16_t) > budget) factor *= 2;
     Volume reduced;
     if (factor > 1) {
       reduced = downsample(full, factor);
       std::fprintf(stderr, "focusdvr: notice: %s (%dx%dx%d, %.0f MiB) does not fit the GPU's %.0f MiB free; "
                    "rendering it downsampled %dx (%dx%dx%d)\n", full.source.c_str(), full.dims.x, full.dims.y,
-                   full.dims.z, double(full.voxel_count() * sizeof(float)) / 1048576.0, double(free_bytes) / 1048576.0,
+                   full.dims.z, double(full.voxel_count() * sizeof(uint16_t)) / 1048576.0, double(free_bytes) / 1048576.0,
                    factor, reduced.dims.x, reduced.dims.y, reduced.dims.z);
     }
     const Volume& v = factor > 1 ? reduced : full;
     sampler_.scale = 1.f / float(factor);
     downsampled_ = factor;
-    cudaChannelFormatDesc desc = cudaCreateChannelDesc<float>();
+    // 16-bit voxels over the volume's value range: the quantum is range / 65535 (0.06 HU for a 4096 HU range),
+    // far below the texture unit's own 8-bit interpolation weights.
+    float lo = 0.f, hi = 1.f;
+    value_range(v, lo, hi);
+    if (!(hi > lo)) hi = lo + 1.f;
+    sampler_.v0 = lo;
+    sampler_.range = hi - lo;
+    std::vector<uint16_t> q(v.voxel_count());
+    const float to_q = 65535.f / (hi - lo);
+    for (size_t i = 0; i < q.size(); ++i)
+      q[i] = uint16_t(clampf((v.voxels[i] - lo) * to_q + 0.5f, 0.f, 65535.f));
+    cudaChannelFormatDesc desc = cudaCreateChannelDesc<uint16_t>();
     cudaExtent ext = make_cudaExtent(size_t(v.dims.x), size_t(v.dims.y), size_t(v.dims.z));
     check(cudaMalloc3DArray(&array_, &desc, ext), "cudaMalloc3DArray (volume larger than GPU memory?)");
     cudaMemcpy3DParms cp{};
-    cp.srcPtr = make_cudaPitchedPtr(const_cast<float*>(v.voxels.data()), size_t(v.dims.x) * sizeof(float),
-                                    size_t(v.dims.x), size_t(v.dims.y));
+    cp.srcPtr = make_cudaPitchedPtr(q.data(), size_t(v.dims.x) * sizeof(uint16_t), size_t(v.dims.x), size_t(v.dims.y));
     cp.dstArray = array_;
     cp.extent = ext;
     cp.kind = cudaMemcpyHostToDevice;
@@ -143,13 +166,16 @@ class CudaRenderer final : public Renderer {
     cudaTextureDesc td{};
     td.addressMode[0] = td.addressMode[1] = td.addressMode[2] = cudaAddressModeClamp;
     td.filterMode = cudaFilterModeLinear;
-    td.readMode = cudaReadModeElementType;
+    td.readMode = cudaReadModeNormalizedFloat;
     td.normalizedCoords = 0;
     check(cudaCreateTextureObject(&sampler_.tex, &res, &td, nullptr), "cudaCreateTextureObject");
-    skip_map_.build_minmax(full);
+    // A quantized voxel lies within half a quantum of its float value and the texture interpolates convexly, so one
+    // quantum of slack keeps every brick that a texture sample could see as visible.
+    skip_map_.build_minmax(full, (hi - lo) / 65535.f);
   }
 
   void set_transfer(const TransferTable& t) override {
+    GreenScope scope(green_.get());
     table_ = t;
     tf_rgb_.upload(reinterpret_cast<const float4*>(t.rgb_sigma.data()), t.rgb_sigma.size());
     tf_blur_.upload(t.blur.data(), t.blur.size());
@@ -158,6 +184,7 @@ class CudaRenderer final : public Renderer {
   }
 
   double render(const RenderParams& p, bool accumulate, RenderStats* stats) override {
+    GreenScope scope(green_.get());
     if (!sampler_.tex) throw std::logic_error("render() before set_volume()");
     if (!tf_rgb_.ptr) throw std::logic_error("render() before set_transfer()");
     const int W = p.camera.width, H = p.camera.height;
@@ -178,52 +205,73 @@ class CudaRenderer final : public Renderer {
     }
     tf.alpha_nominal = tf_alpha_.ptr;
     tf.nominal_ds = p.step_mm;
-    SamplingTables tabs{S_.ptr, P_.ptr};
     const KernelVariant variant = select_variant(p);
-    SkipGridView skip;
+    RaycastLaunch a;
+    a.p = p;
+    a.vol = sampler_;
+    a.tf = tf;
+    a.tabs = SamplingTables{S_.ptr, P_.ptr};
     // A downsampled texture's trilinear footprint spans more than a full-resolution brick's apron: no skipping then.
     if (p.empty_space_skipping && downsampled_ == 1) {
       const float reach = variant.sampling != KernelSampling::None ? p.blur_reach_index : 0.f;
       if (skip_map_.update(table_)) occupancy_.upload(skip_map_.distances().data(), skip_map_.distances().size());
-      skip = skip_map_.view(reach);
-      skip.distance = occupancy_.ptr;
+      a.skip = skip_map_.view(reach);
+      a.skip.distance = occupancy_.ptr;
     }
-    dim3 block(16, 8), grid((W + 15) / 16, (H + 7) / 8);
-    check(cudaEventRecord(start_), "cudaEventRecord");
-    dispatch_variant(variant, [&](auto k, auto dof, auto tfbb, auto shade) {
-      raycast_kernel<decltype(k)::value, decltype(dof)::value, decltype(tfbb)::value, decltype(shade)::value>
-          <<<grid, block>>>(p, sampler_, tf, tabs, skip, frame_.ptr, sum_.ptr, accumulate ? 1 : 0);
-    });
+    const int largest_n = std::min(kMaxKernel, std::max({p.lens.n_max, p.tfbb_max_blur, 1}));
+    a.perm_entries = largest_n * largest_n;
+    a.frame = frame_.ptr;
+    a.sum = sum_.ptr;
+    a.accumulate = accumulate ? 1 : 0;
+    a.block = dim3(kBlockX, kBlockY);
+    a.grid = dim3((W + kBlockX - 1) / kBlockX, (H + kBlockY - 1) / kBlockY);
+    a.stream = stream_;
+    if (stats) {
+      // The counting twin of this frame's variant, untimed and writing no image: the steps and fetches this very
+      // kernel takes, so samples/s on the GPU is never borrowed from another method or backend.
+      counters_.resize(3);
+      check(cudaMemsetAsync(counters_.ptr, 0, 3 * sizeof(unsigned long long), stream_), "cudaMemset");
+      RaycastLaunch c = a;
+      c.counters = counters_.ptr;
+      launch_raycast_counting(variant, c);
+      check(cudaGetLastError(), "counting kernel launch");
+      unsigned long long h[3] = {0, 0, 0};
+      check(cudaMemcpyAsync(h, counters_.ptr, sizeof h, cudaMemcpyDeviceToHost, stream_), "counter readback");
+      check(cudaStreamSynchronize(stream_), "counting kernel");
+      *stats = RenderStats{uint64_t(n), h[0], h[1], h[2]};
+    }
+    check(cudaEventRecord(start_, stream_), "cudaEventRecord");
+    launch_raycast(variant, a);
     check(cudaGetLastError(), "raycast kernel launch");
-    check(cudaEventRecord(stop_), "cudaEventRecord");
+    check(cudaEventRecord(stop_, stream_), "cudaEventRecord");
     check(cudaEventSynchronize(stop_), "raycast kernel");
     float ms = 0.f;
     check(cudaEventElapsedTime(&ms, start_, stop_), "cudaEventElapsedTime");
     frames_ = accumulate ? frames_ + 1 : 1;
     width_ = W;
     height_ = H;
-    if (stats) *stats = RenderStats{uint64_t(n), 0, 0, 0};  // per-step counters are a CPU-backend feature
     return double(ms);
   }
 
   double render_fetch_only(const RenderParams& p, uint64_t* steps_out) override {
+    GreenScope scope(green_.get());
     const int W = p.camera.width, H = p.camera.height;
-    DeviceBuffer<float> sink;
-    sink.resize(size_t(W) * size_t(H));
-    DeviceBuffer<unsigned long long> steps;
-    steps.resize(1);
-    check(cudaMemset(steps.ptr, 0, sizeof(unsigned long long)), "cudaMemset");
-    dim3 block(16, 8), grid((W + 15) / 16, (H + 7) / 8);
-    check(cudaEventRecord(start_), "cudaEventRecord");
-    fetch_only_kernel<<<grid, block>>>(p, sampler_, sink.ptr, steps.ptr);
+    const size_t n = size_t(W) * size_t(H);
+    fetch_sink_.resize(n);
+    fetch_steps_.resize(n);
+    dim3 block(kBlockX, kBlockY), grid((W + kBlockX - 1) / kBlockX, (H + kBlockY - 1) / kBlockY);
+    check(cudaEventRecord(start_, stream_), "cudaEventRecord");
+    fetch_only_kernel<<<grid, block, 0, stream_>>>(p, sampler_, fetch_sink_.ptr, fetch_steps_.ptr);
     check(cudaGetLastError(), "fetch-only kernel launch");
-    check(cudaEventRecord(stop_), "cudaEventRecord");
+    check(cudaEventRecord(stop_, stream_), "cudaEventRecord");
     check(cudaEventSynchronize(stop_), "fetch-only kernel");
     float ms = 0.f;
     check(cudaEventElapsedTime(&ms, start_, stop_), "cudaEventElapsedTime");
-    unsigned long long host_steps = 0;
-    check(cudaMemcpy(&host_steps, steps.ptr, sizeof(host_steps), cudaMemcpyDeviceToHost), "steps readback");
-    if (steps_out) *steps_out = host_steps;
+    if (steps_out) {
+      std::vector<uint32_t> h(n);
+      check(cudaMemcpy(h.data(), fetch_steps_.ptr, n * sizeof(uint32_t), cudaMemcpyDeviceToHost), "steps readback");
+      *steps_out = std::accumulate(h.begin(), h.end(), uint64_t(0));
+    }
     return double(ms);
   }
 
@@ -235,6 +283,7 @@ class CudaRenderer final : public Renderer {
   }
 
   void read_image(Image& out) override {
+    GreenScope scope(green_.get());
     out.width = width_;
     out.height = height_;
     out.pixels.resize(sum_.count);
@@ -270,7 +319,12 @@ class CudaRenderer final : public Renderer {
   DeviceBuffer<uint16_t> S_;
   DeviceBuffer<uint32_t> P_;
   DeviceBuffer<float4> frame_, sum_;
+  DeviceBuffer<unsigned long long> counters_;
+  DeviceBuffer<float> fetch_sink_;
+  DeviceBuffer<uint32_t> fetch_steps_;
   cudaEvent_t start_{}, stop_{};
+  std::unique_ptr<GreenContext> green_;  // set when the renderer runs on a subset of the SMs
+  cudaStream_t stream_ = nullptr;
   int frames_ = 0, width_ = 0, height_ = 0;
   int downsampled_ = 1;
 };
@@ -287,6 +341,6 @@ bool cuda_device_present(std::string* why) {
   return true;
 }
 
-std::unique_ptr<Renderer> make_cuda_renderer() { return std::make_unique<CudaRenderer>(); }
+std::unique_ptr<Renderer> make_cuda_renderer(int sm_limit) { return std::make_unique<CudaRenderer>(sm_limit); }
 
 }  // namespace fdvr

@@ -8,11 +8,12 @@ namespace fdvr {
 
 std::unique_ptr<Renderer> make_cpu_renderer();
 
-std::unique_ptr<Renderer> make_renderer(Backend backend) {
+std::unique_ptr<Renderer> make_renderer(Backend backend, const RendererOptions& options) {
   if (backend == Backend::Cpu) return make_cpu_renderer();
 #if FOCUSDVR_HAVE_CUDA
-  return make_cuda_renderer();
+  return make_cuda_renderer(options.gpu_sm_limit);
 #else
+  (void)options;
   throw std::runtime_error("the CUDA backend is not built into this binary (configure with -DFOCUSDVR_CUDA=ON)");
 #endif
 }

@@ -48,8 +48,13 @@ class Renderer {
   }
 };
 
+struct RendererOptions {
+  // CUDA: run on this many SMs only, through a CUDA green context (the embedded-target proxy); 0 = the whole GPU.
+  int gpu_sm_limit = 0;
+};
+
 // Throws std::runtime_error naming the problem when the backend is not built or no device is present.
-std::unique_ptr<Renderer> make_renderer(Backend backend);
+std::unique_ptr<Renderer> make_renderer(Backend backend, const RendererOptions& options = {});
 bool cuda_backend_available(std::string* why = nullptr);
 
 // Renders frames 0..frames-1 and returns their mean (frame k of a still view = the mean of its first k).

@@ -10,6 +10,11 @@ add_executable(focusdvr-bench bench_main.cpp bench_runner.cpp bench_report.cpp)
 target_link_libraries(focusdvr-bench PRIVATE focusdvr_bench_metrics focusdvr_scene focusdvr_image_io focusdvr_headers
                                              OpenMP::OpenMP_CXX)
 target_compile_definitions(focusdvr-bench PRIVATE FOCUSDVR_BENCH_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes")
+# The GPU texture microbench (the ceiling the renderer's fetch-only path is compared with), with the CUDA backend.
+if(FOCUSDVR_CUDA)
+  target_sources(focusdvr-bench PRIVATE texture_ceiling.cu)
+  target_compile_definitions(focusdvr-bench PRIVATE FOCUSDVR_BENCH_TEXTURE_CEILING=1)
+endif()
 if(TARGET CLI11::CLI11)
   target_link_libraries(focusdvr-bench PRIVATE CLI11::CLI11)
 endif()

@@ -11,6 +11,7 @@
 #include "bench_runner.h"
 #include "platform/error.h"
 #include "platform/tool_main.h"
+#include "texture_ceiling.h"
 
 namespace {
 
@@ -56,6 +57,10 @@ int run(int argc, char** argv) {
   app.add_flag("--save-images", o.save_images, "write every method's image as PNG under OUT/images");
   app.add_flag("--quick", quick, "a small matrix: 512x512, 3 repeats, k = 1,2,4,8, a 64x64 window on the CPU");
   app.add_flag("--quiet", quiet, "no progress lines on stderr");
+  std::string ceiling_sizes = "256,512";
+  app.add_option("--texture-ceiling", ceiling_sizes,
+                 "volume sizes N (N^3) of the GPU texture microbench run first when a cuda backend is asked for "
+                 "(u8, u16, f32; \"none\" to skip)");
   std::string out = "bench-report";
   app.add_option("--out", out, "report folder (report.json, report.md, plots)");
   CLI11_PARSE(app, argc, argv);
@@ -80,8 +85,7 @@ int run(int argc, char** argv) {
   o.methods = fdvr::parse_methods(split(methods), ks);
   for (const std::string& s : split(sizes)) o.sizes.push_back(fdvr::parse_size(s));
   o.backends = split(backends);
-  for (const std::string& b : o.backends)
-    if (b != "cpu" && b != "cuda") throw fdvr::InputError("--backends: unknown backend \"" + b + "\" (cpu, cuda)");
+  for (const std::string& b : o.backends) fdvr::backend_sm_limit(b);  // throws naming an unknown backend
   o.cpu_window = parse_window(cpu_window);
   o.gpu_window = parse_window(gpu_window);
 
@@ -94,6 +98,23 @@ int run(int argc, char** argv) {
   if (o.cpu_window.width > 0)
     report.notes.push_back("CPU cells render the central " + cpu_window + " window of each image (2-core budget; "
                            "the full kernel costs up to n_max^2 fetches per step)");
+#if FOCUSDVR_BENCH_TEXTURE_CEILING
+  // The texture unit's own ceiling, in this process and before the scenes: what the fetch-only path is held to.
+  const bool any_cuda = std::any_of(o.backends.begin(), o.backends.end(),
+                                    [](const std::string& b) { return b.rfind("cuda", 0) == 0; });
+  if (any_cuda && ceiling_sizes != "none") {
+    std::vector<int> ns;
+    for (const std::string& t : split(ceiling_sizes)) ns.push_back(std::stoi(t));
+    std::string note;
+    report.texture_ceiling = fdvr::measure_texture_ceiling(ns, o.repeats, &note);
+    if (!note.empty()) report.notes.push_back(note);
+    for (const auto& t : report.texture_ceiling)
+      std::fprintf(stderr, "texture ceiling %s %d^3: %.3f ms, %.3g samples/s\n", t.format.c_str(), t.size, t.ms_median,
+                   t.samples_per_s);
+  }
+#else
+  (void)ceiling_sizes;
+#endif
   // Scene by scene, rewriting the report after each, so a run stopped by a time limit keeps what it measured.
   int plots = 0;
   for (const std::string& scene : o.scenes) {

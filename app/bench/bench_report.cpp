@@ -133,6 +133,7 @@ std::string report_json(const BenchReport& r) {
                       {"dof_share_of_full_focus", q.dof_share_of_full_focus},
                       {"stochastic_over_full_kernel", q.stochastic_over_full_kernel},
                       {"full_pipeline_ms", q.full_pipeline_ms},
+                      {"full_kernel_fetches_per_step", q.full_kernel_fetches_per_step},
                       {"full_pipeline_share_of_dof", q.full_pipeline_share_of_dof}});
   j["ratios"] = ratios;
   nlohmann::json oh = nlohmann::json::array();
@@ -144,6 +145,11 @@ std::string report_json(const BenchReport& r) {
                   {"overhead_percent", o.overhead_percent}, {"dispatch_overhead_percent", o.dispatch_overhead_percent},
                   {"max_abs_diff", o.max_abs_diff}, {"dispatch_max_abs_diff", o.dispatch_max_abs_diff}});
   j["variant_overhead"] = oh;
+  nlohmann::json tc = nlohmann::json::array();
+  for (const TextureCeilingRecord& t : r.texture_ceiling)
+    tc.push_back({{"format", t.format}, {"size", t.size}, {"rays", {t.rays_w, t.rays_h}}, {"steps", t.steps},
+                  {"ms_median", t.ms_median}, {"ms_min", t.ms_min}, {"samples_per_s", t.samples_per_s}});
+  j["texture_ceiling"] = tc;
   return j.dump(2) + "\n";
 }
 
@@ -158,7 +164,8 @@ std::string report_markdown(const BenchReport& r) {
   for (const auto& n : r.notes) s << "- note: " << n << "\n";
   s << "\nTimes are medians over the repeats after warm-up, for the rays actually cast (`rendered`: the whole image "
        "or its central window). Error is against the full-kernel ground truth of the same rays. Samples are ray "
-       "steps; `% ceiling` is samples/s over the fetch-only kernel's samples/s on the same rays.\n\n";
+       "steps, counted by the method's own kernel (GPU: its counting twin, an extra untimed launch); `% ceiling` is "
+       "samples/s over the fetch-only kernel's samples/s on the same rays.\n\n";
   s << "| scene | backend | image | rendered | method | variant | n near/far | ms | min ms | samples/s | % ceiling | PSNR dB | SSIM |\n";
   s << "|---|---|---|---|---|---|---|---:|---:|---:|---:|---:|---:|\n";
   for (const CellRecord& c : r.cells) {
@@ -172,16 +179,40 @@ std::string report_markdown(const BenchReport& r) {
   if (!r.ratios.empty()) {
     s << "\n## The thesis's ratios\n\nDoF share = full-focus ms / stochastic ms (thesis: 40-75%, 50.1% on 256^3); "
          "speed-up = full-kernel ms / stochastic ms (thesis: 268x); pipeline share = stochastic ms / full-pipeline "
-         "(DoF + TFBB + FBCC) ms (thesis: 60-75%).\n\n";
-    s << "| scene | backend | image | rendered | full focus ms | stochastic ms | full kernel ms | DoF share % | stochastic / full kernel | pipeline share % |\n";
-    s << "|---|---|---|---|---:|---:|---:|---:|---:|---:|\n";
+         "(DoF + TFBB + FBCC) ms (thesis: 60-75%). Full-kernel fetches per step: its counted volume fetches over its "
+         "steps, i.e. the mean n^2 over the steps (n = 1 steps count 1; thesis scene about 535).\n\n";
+    s << "| scene | backend | image | rendered | full focus ms | stochastic ms | full kernel ms | DoF share % | stochastic / full kernel | pipeline share % | full-kernel fetches/step |\n";
+    s << "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
     for (const RatioRecord& q : r.ratios)
       s << "| " << q.scene << " | " << q.backend << " | " << size_text(q.image) << " | " << size_text(q.rendered)
         << " | " << (q.full_focus_ms > 0 ? fmt(q.full_focus_ms, 2) : "") << " | " << fmt(q.stochastic_ms, 2) << " | "
         << (q.full_kernel_ms > 0 ? fmt(q.full_kernel_ms, 2) : "")
         << " | " << (q.dof_share_of_full_focus > 0 ? fmt(100.0 * q.dof_share_of_full_focus, 1) : "") << " | "
         << (q.stochastic_over_full_kernel > 0 ? fmt(q.stochastic_over_full_kernel, 1) + "x" : "") << " | "
-        << (q.full_pipeline_share_of_dof > 0 ? fmt(100.0 * q.full_pipeline_share_of_dof, 1) : "") << " |\n";
+        << (q.full_pipeline_share_of_dof > 0 ? fmt(100.0 * q.full_pipeline_share_of_dof, 1) : "") << " | "
+        << (q.full_kernel_fetches_per_step > 0 ? fmt(q.full_kernel_fetches_per_step, 1) : "") << " |\n";
+  }
+  if (!r.texture_ceiling.empty()) {
+    s << "\n## Texture ceiling (same process)\n\nTrilinear fetches along coherent rays (1024x1024 rays, 0.5-voxel "
+         "steps, 4 independent fetches per thread, no atomics) through a 3D texture of N^3 voxels.\n\n"
+         "| format | N | ms | samples/s |\n|---|---:|---:|---:|\n";
+    for (const TextureCeilingRecord& t : r.texture_ceiling)
+      s << "| " << t.format << " | " << t.size << " | " << fmt(t.ms_median, 3) << " | " << sci(t.samples_per_s) << " |\n";
+    // The renderer's fetch-only path (its own rays through its own u16 texture) against the microbench of the
+    // same format at the nearest size.
+    s << "\n| scene | backend | rendered | fetch-only samples/s | u16 ceiling (N) | % of ceiling |\n"
+         "|---|---|---|---:|---:|---:|\n";
+    for (const CellRecord& c : r.cells) {
+      if (c.method != "fetch-only" || c.backend.rfind("cuda", 0) != 0) continue;
+      const int dim = std::max({c.dims[0], c.dims[1], c.dims[2]});
+      const TextureCeilingRecord* best = nullptr;
+      for (const TextureCeilingRecord& t : r.texture_ceiling)
+        if (t.format == "u16" && (!best || std::abs(t.size - dim) < std::abs(best->size - dim))) best = &t;
+      if (!best) continue;
+      s << "| " << c.scene << " | " << c.backend << " | " << size_text(c.rendered) << " | " << sci(c.samples_per_s)
+        << " | " << sci(best->samples_per_s) << " (" << best->size << ") | "
+        << fmt(100.0 * c.samples_per_s / best->samples_per_s, 1) << " |\n";
+    }
   }
   if (!r.overheads.empty()) {
     s << "\n## Variant overhead\n\nA full-focus frame through the plain variant against the same frame with every "

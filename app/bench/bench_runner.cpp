@@ -88,6 +88,17 @@ void log(const BenchOptions& o, const std::string& line) {
 
 }  // namespace
 
+int backend_sm_limit(const std::string& backend) {
+  if (backend == "cpu" || backend == "cuda") return 0;
+  const std::string prefix = "cuda-sm";
+  if (backend.rfind(prefix, 0) == 0 && backend.size() > prefix.size() && backend.size() <= prefix.size() + 4 &&
+      backend.find_first_not_of("0123456789", prefix.size()) == std::string::npos) {
+    const int n = std::stoi(backend.substr(prefix.size()));
+    if (n >= 1) return n;
+  }
+  throw InputError("unknown backend \"" + backend + "\" (cpu, cuda, or cuda-smN: the GPU confined to N SMs)");
+}
+
 ImageSize parse_size(const std::string& text) {
   ImageSize s;
   char x = 0;
@@ -156,14 +167,25 @@ BenchReport run_bench(const BenchOptions& o) {
     TransferTable table = build_transfer_table(scene, volume);
 
     for (const std::string& backend_name : o.backends) {
-      const bool cuda = backend_name == "cuda";
+      // "cuda" is the whole GPU; "cuda-smN" the same renderer confined to N SMs by a green context.
+      const bool cuda = backend_name.rfind("cuda", 0) == 0;
+      RendererOptions ropt;
+      ropt.gpu_sm_limit = backend_sm_limit(backend_name);
       std::string why;
       if (cuda && !cuda_backend_available(&why)) {
-        report.notes.push_back("cuda backend skipped for scene " + name + ": " + why);
+        report.notes.push_back(backend_name + " backend skipped for scene " + name + ": " + why);
         log(o, report.notes.back());
         continue;
       }
-      auto renderer = make_renderer(cuda ? Backend::Cuda : Backend::Cpu);
+      std::unique_ptr<Renderer> renderer;
+      try {
+        renderer = make_renderer(cuda ? Backend::Cuda : Backend::Cpu, ropt);
+      } catch (const std::runtime_error& e) {
+        if (ropt.gpu_sm_limit == 0) throw;
+        report.notes.push_back(backend_name + " backend skipped for scene " + name + ": " + e.what());
+        log(o, report.notes.back());
+        continue;
+      }
       renderer->set_volume(volume);
       renderer->set_transfer(table);
       const std::string device = renderer->device_name();
@@ -297,7 +319,11 @@ BenchReport run_bench(const BenchOptions& o) {
         for (const CellRecord& c : cells) {
           if (c.method == "full-focus") ratio.full_focus_ms = c.ms_median;
           if (c.method == "stochastic") ratio.stochastic_ms = c.ms_median;
-          if (c.method == "full-kernel") ratio.full_kernel_ms = c.ms_median;
+          if (c.method == "full-kernel") {
+            ratio.full_kernel_ms = c.ms_median;
+            if (c.steps > 0 && c.volume_fetches > 0)
+              ratio.full_kernel_fetches_per_step = double(c.volume_fetches) / double(c.steps);
+          }
           if (c.method == "full-pipeline") ratio.full_pipeline_ms = c.ms_median;
           report.cells.push_back(c);
         }

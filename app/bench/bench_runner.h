@@ -29,7 +29,9 @@ struct BenchOptions {
 
 // The methods by name; "progressive-stochastic" expands to one method per frame count.
 std::vector<BenchMethod> parse_methods(const std::vector<std::string>& names, const std::vector<int>& progressive_frames);
-ImageSize parse_size(const std::string& text);  // "512x512"; throws InputError naming the text
+ImageSize parse_size(const std::string& text);
+// SMs a backend name asks for: 0 for "cpu" and "cuda", N for "cuda-smN"; throws InputError naming the text.
+int backend_sm_limit(const std::string& backend);  // "512x512"; throws InputError naming the text
 
 // Loads a bench scene: overrides applied, and a relative non-phantom volume source resolved against data_dir.
 Scene load_bench_scene(const std::string& name_or_path, const BenchOptions& o, std::string* file_out = nullptr);

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "texture_ceiling.h"
+
 namespace fdvr {
 
 // A method of the matrix: a DoF sampling mode and how many progressive frames are averaged.
@@ -52,6 +54,7 @@ struct RatioRecord {
   double dof_share_of_full_focus = 0;     // full-focus ms / stochastic ms (= DoF fps / full-focus fps)
   double stochastic_over_full_kernel = 0; // full-kernel ms / stochastic ms
   double full_pipeline_share_of_dof = 0;  // stochastic ms / full-pipeline ms (thesis: 60-75%)
+  double full_kernel_fetches_per_step = 0;  // counted fetches / steps of the full kernel: the mean n^2 (n = 1 -> 1)
 };
 
 struct OverheadRecord {
@@ -77,6 +80,7 @@ struct BenchReport {
   std::vector<CellRecord> cells;
   std::vector<RatioRecord> ratios;
   std::vector<OverheadRecord> overheads;
+  std::vector<TextureCeilingRecord> texture_ceiling;  // the GPU texture microbench, same process
 };
 
 }  // namespace fdvr

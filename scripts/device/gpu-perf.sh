@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# One device-machine call for the GPU performance report: build the bench and the GPU tests with CUDA (sm_90),
+# check CPU against CUDA, then run every bench the report needs in one sitting on one GPU:
+#   skip-on/     scenes x {full focus, stochastic, full kernel, full pipeline} x {512^2, 1080p}, empty-space
+#                skipping on, with the texture microbench (u8, u16, f32 at 256^3 and 512^3) first
+#   skip-off/    the same with skipping off in every method (the thesis's comparison)
+#   n30/         n = 30 over the whole depth range (aperture 300 mm): stochastic against the full kernel
+#   sm16/        the renderer on 16 SMs through a CUDA green context (the embedded proxy), 1080p
+# Usage (source tree in SRC, default .; scans in DATA, default .device-data; header-only deps in .deps):
+#   SRC=.gpu-tree bash .gpu-tree/scripts/device/gpu-perf.sh [quick]
+# Everything lands in $OUT: perf.log and one tarball of the reports.
+set -uo pipefail
+OUT=${OUT:-out-perf}
+mkdir -p "$OUT"
+exec > >(tee "$OUT/perf.log") 2>&1
+root=$(pwd)
+src=${SRC:-.}
+data=${DATA:-$root/.device-data}
+build=${BUILD:-build-gpu}
+mode=${1:-full}
+t0=$(date +%s)
+step() { echo; echo "== [$(($(date +%s) - t0)) s] $*"; }
+step machine
+date -u
+nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.max.sm,clocks.sm --format=csv
+nproc
+step build
+cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFOCUSDVR_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
+  -DFOCUSDVR_DICOM=OFF -DFOCUSDVR_KIOSK=OFF -DFOCUSDVR_INPUT=OFF -DFOCUSDVR_STUDY=OFF -DFOCUSDVR_TESTS=ON \
+  -DCMAKE_CUDA_FLAGS="-Xptxas=-v" \
+  -DFOCUSDVR_HEADERS_DIR="$root/.deps/include" -DCMAKE_PREFIX_PATH="$root/.deps" \
+  -DFOCUSDVR_GTEST_SOURCE_DIR="$root/.deps/googletest" -DFOCUSDVR_SHARED_DATA="$data" >"$OUT/configure.log" 2>&1 \
+  || { tail -40 "$OUT/configure.log"; exit 1; }
+cmake --build "$build" --target focusdvr-bench test_gpu_agreement test_renderer -j"$(nproc)" >"$OUT/build.log" 2>&1 \
+  || { grep -E "error" "$OUT/build.log" | head -40; exit 1; }
+# Registers per ray-cast variant (ptxas -v): occupancy is what hides the texture latency.
+grep -E "Compiling entry|Used [0-9]+ registers" "$OUT/build.log" \
+  | sed -E 's/.*Compiling entry function .([A-Za-z0-9_]+).*/\1/; s/.*Used ([0-9]+) registers.*/\1 registers/' \
+  | paste - - | sort -u > "$OUT/registers.txt"
+step "CPU vs CUDA"
+"$build/tests/kernels/test_gpu_agreement" 2>&1 | grep -vE '^\[ *(RUN|OK) '
+step "renderer suite (CPU) on this machine"
+"$build/tests/kernels/test_renderer" 2>&1 | tail -3
+bench="$build/app/bench/focusdvr-bench"
+rep=$OUT/reports
+mkdir -p "$rep"
+scenes=phantom-thesis,ct-angio-avm,phantom-large
+methods=full-focus,stochastic,full-kernel,full-pipeline
+reps=5
+if [ "$mode" = quick ]; then reps=3; fi
+step "skipping on"
+"$bench" --data "$data" --backends cuda --scenes "$scenes" --sizes 512x512,1920x1080 --methods "$methods" \
+  --repeats $reps --out "$rep/skip-on" 2>&1 | grep -vE "^scene "
+step "skipping off (every method)"
+"$bench" --data "$data" --backends cuda --scenes "$scenes" --sizes 512x512,1920x1080 --methods "$methods" \
+  --repeats $reps --texture-ceiling none --set quality.empty_space_skipping=false --out "$rep/skip-off" 2>&1 | grep -vE "^scene "
+step "n = 30 everywhere"
+"$bench" --data "$data" --backends cuda --scenes phantom-thesis,ct-angio-avm --sizes 512x512 \
+  --methods stochastic,full-kernel --repeats 3 --texture-ceiling none --set lens.aperture_mm=300 --out "$rep/n30" 2>&1 | grep -vE "^scene "
+step "16 SMs (green context)"
+"$bench" --data "$data" --backends cuda-sm16 --scenes ct-angio-avm,phantom-large --sizes 1920x1080 \
+  --methods full-focus,stochastic,full-pipeline --repeats $reps --texture-ceiling 256 --out "$rep/sm16" 2>&1 | grep -vE "^scene "
+step "summary"
+for d in skip-on skip-off n30 sm16; do
+  echo "--- $d"
+  [ -f "$rep/$d/report.md" ] && sed -n '/## The thesis/,$p' "$rep/$d/report.md" | grep -E "^\| [a-z]" | cut -c1-220
+done
+tar -C "$OUT" -czf "$OUT/reports.tgz" reports && rm -rf "$rep"
+echo "done in $(($(date +%s) - t0)) s"
