@@ -52,7 +52,8 @@ step "skipping on"
 "$bench" --data "$data" --backends cuda --scenes "$scenes" --sizes 512x512,1920x1080 --methods "$methods" \
   --repeats $reps --out "$rep/skip-on" 2>&1 | grep -vE "^scene "
 step "skipping off (every method)"
-"$bench" --data "$data" --backends cuda --scenes "$scenes" --sizes 512x512,1920x1080 --methods "$methods" \
+"$bench" --data "$data" --backends cuda --scenes "$scenes" --sizes 512x512,1920x1080 \
+  --methods "$methods,random,stochastic-no-reflection" \
   --repeats $reps --texture-ceiling none --set quality.empty_space_skipping=false --out "$rep/skip-off" 2>&1 | grep -vE "^scene "
 step "n = 30 everywhere"
 "$bench" --data "$data" --backends cuda --scenes phantom-thesis,ct-angio-avm --sizes 512x512 \
