@@ -8,7 +8,7 @@
 #   sm16/        the renderer on 16 SMs through a CUDA green context (the embedded proxy), 1080p
 # Usage (source tree in SRC, default .; scans in DATA, default .device-data; header-only deps in .deps):
 #   SRC=.gpu-tree bash .gpu-tree/scripts/device/gpu-perf.sh [quick]
-# Everything lands in $OUT: perf.log and one tarball of the reports.
+# Everything lands in $OUT: perf.log, build logs, registers.txt and one tarball per report.
 set -uo pipefail
 OUT=${OUT:-out-perf}
 mkdir -p "$OUT"
@@ -31,7 +31,10 @@ cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFOCUSDVR_CUDA=
   -DFOCUSDVR_HEADERS_DIR="$root/.deps/include" -DCMAKE_PREFIX_PATH="$root/.deps" \
   -DFOCUSDVR_GTEST_SOURCE_DIR="$root/.deps/googletest" -DFOCUSDVR_SHARED_DATA="$data" >"$OUT/configure.log" 2>&1 \
   || { tail -40 "$OUT/configure.log"; exit 1; }
-cmake --build "$build" --target focusdvr-bench test_gpu_agreement test_renderer -j"$(nproc)" >"$OUT/build.log" 2>&1 \
+targets="focusdvr-bench test_gpu_agreement"
+[ "$mode" = quick ] || targets="$targets test_renderer"
+# shellcheck disable=SC2086
+cmake --build "$build" --target $targets -j"$(nproc)" >"$OUT/build.log" 2>&1 \
   || { grep -E "error" "$OUT/build.log" | head -40; exit 1; }
 # Registers per ray-cast variant (ptxas -v): occupancy is what hides the texture latency.
 grep -E "Compiling entry|Used [0-9]+ registers" "$OUT/build.log" \
@@ -39,8 +42,10 @@ grep -E "Compiling entry|Used [0-9]+ registers" "$OUT/build.log" \
   | paste - - | sort -u > "$OUT/registers.txt"
 step "CPU vs CUDA"
 "$build/tests/kernels/test_gpu_agreement" 2>&1 | grep -vE '^\[ *(RUN|OK) '
-step "renderer suite (CPU) on this machine"
-"$build/tests/kernels/test_renderer" 2>&1 | tail -3
+if [ "$mode" != quick ]; then
+  step "renderer suite (CPU) on this machine"
+  "$build/tests/kernels/test_renderer" 2>&1 | tail -3
+fi
 bench="$build/app/bench/focusdvr-bench"
 rep=$OUT/reports
 mkdir -p "$rep"
@@ -51,20 +56,25 @@ if [ "$mode" = quick ]; then reps=3; fi
 step "skipping on"
 "$bench" --data "$data" --backends cuda --scenes "$scenes" --sizes 512x512,1920x1080 --methods "$methods" \
   --repeats $reps --out "$rep/skip-on" 2>&1 | grep -vE "^scene "
+pack() { tar -C "$rep" -czf "$OUT/report-$1.tgz" "$1" && rm -rf "${rep:?}/$1/"*.png; }
+pack skip-on
 step "skipping off (every method)"
 "$bench" --data "$data" --backends cuda --scenes "$scenes" --sizes 512x512,1920x1080 \
   --methods "$methods,random,stochastic-no-reflection" \
   --repeats $reps --texture-ceiling none --set quality.empty_space_skipping=false --out "$rep/skip-off" 2>&1 | grep -vE "^scene "
+pack skip-off
 step "n = 30 everywhere"
 "$bench" --data "$data" --backends cuda --scenes phantom-thesis,ct-angio-avm --sizes 512x512 \
   --methods stochastic,full-kernel --repeats 3 --texture-ceiling none --set lens.aperture_mm=300 --out "$rep/n30" 2>&1 | grep -vE "^scene "
+pack n30
 step "16 SMs (green context)"
 "$bench" --data "$data" --backends cuda-sm16 --scenes ct-angio-avm,phantom-large --sizes 1920x1080 \
   --methods full-focus,stochastic,full-pipeline --repeats $reps --texture-ceiling 256 --out "$rep/sm16" 2>&1 | grep -vE "^scene "
+pack sm16
 step "summary"
 for d in skip-on skip-off n30 sm16; do
   echo "--- $d"
   [ -f "$rep/$d/report.md" ] && sed -n '/## The thesis/,$p' "$rep/$d/report.md" | grep -E "^\| [a-z]" | cut -c1-220
 done
-tar -C "$OUT" -czf "$OUT/reports.tgz" reports && rm -rf "$rep"
+rm -rf "$rep"
 echo "done in $(($(date +%s) - t0)) s"
