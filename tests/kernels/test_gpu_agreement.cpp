@@ -76,6 +76,62 @@ TEST(CpuVsCuda, ProgressiveFramesAgree) {
   for (int c = 0; c < 3; ++c) EXPECT_LT(d.mean[c], kMeanTolerance);
 }
 
+TEST(CpuVsCuda, CountingTwinCountsTheStepsTheCpuTakes) {
+  if (std::string why = cuda_missing(); !why.empty()) GTEST_SKIP() << why;
+  // The GPU's RenderStats come from the counting twin of the frame's variant: the same rays and skipping decisions
+  // as the CPU's, so the counts agree up to the few steps a float rounding of a ray's ends can add or drop.
+  for (std::vector<std::string> o : {std::vector<std::string>{"quality.width=96", "quality.height=96"},
+                                     {"quality.width=96", "quality.height=96", "effects.dof=\"stochastic\""},
+                                     {"quality.width=64", "quality.height=64", "effects.dof=\"full-kernel\""}}) {
+    test::Rendered cpu = test::render_scene(test::kSmallAngio, o, Backend::Cpu);
+    test::Rendered gpu = test::render_scene(test::kSmallAngio, o, Backend::Cuda);
+    std::printf("[cpu-vs-cuda] counts %-14s steps %llu / %llu, fetches %llu / %llu, kernel %llu / %llu\n",
+                o.size() > 2 ? o[2].c_str() : "full focus", (unsigned long long)cpu.stats.steps,
+                (unsigned long long)gpu.stats.steps, (unsigned long long)cpu.stats.volume_fetches,
+                (unsigned long long)gpu.stats.volume_fetches, (unsigned long long)cpu.stats.kernel_fetches,
+                (unsigned long long)gpu.stats.kernel_fetches);
+    ASSERT_GT(cpu.stats.steps, 0u);
+    EXPECT_NEAR(double(gpu.stats.steps), double(cpu.stats.steps), 0.01 * double(cpu.stats.steps));
+    EXPECT_NEAR(double(gpu.stats.volume_fetches), double(cpu.stats.volume_fetches),
+                0.02 * double(cpu.stats.volume_fetches));
+    EXPECT_NEAR(double(gpu.stats.kernel_fetches), double(cpu.stats.kernel_fetches),
+                0.02 * double(cpu.stats.kernel_fetches) + 1.0);
+  }
+}
+
+TEST(CudaGreenContext, SixteenSmsRenderTheSameImage) {
+  if (std::string why = cuda_missing(); !why.empty()) GTEST_SKIP() << why;
+  // The embedded proxy runs the same kernels on fewer SMs: the image must not change at all.
+  std::vector<std::string> o = {"quality.width=96", "quality.height=96", "effects.dof=\"stochastic\""};
+  Scene s = parse_scene_text(apply_overrides(test::kSmallAngio, o), "test-scene");
+  Volume v = load_scene_volume(s);
+  RenderParams p = build_render_params(s, v);
+  TransferTable t = build_transfer_table(s, v);
+  auto render_on = [&](int sms, std::string* name) {
+    RendererOptions ro;
+    ro.gpu_sm_limit = sms;
+    auto r = make_renderer(Backend::Cuda, ro);
+    *name = r->device_name();
+    r->set_volume(v);
+    r->set_transfer(t);
+    r->render(p, false);
+    Image img;
+    r->read_image(img);
+    return img;
+  };
+  std::string whole_name, green_name;
+  Image whole = render_on(0, &whole_name);
+  Image green;
+  try {
+    green = render_on(16, &green_name);
+  } catch (const std::runtime_error& e) {
+    GTEST_SKIP() << "no green context of 16 SMs here: " << e.what();
+  }
+  std::printf("[green-context] %s\n", green_name.c_str());
+  EXPECT_NE(green_name.find("green context"), std::string::npos);
+  EXPECT_TRUE(test::bit_identical(whole, green));
+}
+
 TEST(CudaMemory, AVolumeLargerThanTheGpuIsRenderedDownsampled) {
   if (std::string why = cuda_missing(); !why.empty()) GTEST_SKIP() << why;
   // Pretend the GPU has 1 MiB free: the 64^3 float phantom (1 MiB) must be rendered downsampled 2x, not fail.
