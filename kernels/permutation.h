@@ -82,4 +82,60 @@ struct KernelWindow {
   FDVR_HD void close() { n = 1; t = 0; nn = 1; }
 };
 
+// The warp-coherent variant of the windows (a bench method of its own, "stochastic-coherent"): every ray of one pixel
+// tile (16 x 2 pixels, one warp of the CUDA backend's 16 x 8 blocks) draws the same kernel element at the same depth
+// shell, so a warp's kernel fetches stay as coherent as full-focus fetches. Windows are aligned to the global step
+// index g (the depth shell; segment centres are index * step for every ray): window k holds g in [k n^2, (k+1) n^2)
+// and takes its prime and offset from a hash of (tile seed, k, n) instead of the ray's generator. Along each ray
+// every full window still uses each of the n^2 elements once; what changes is that neighbouring pixels of a tile
+// share their draws, so their errors are correlated (tile-shaped noise) where the thesis's are independent.
+struct CoherentWindow {
+  int n = 1;
+  int g_last = -2147483647;
+  uint32_t nn = 1, w = 0, q = 0, pm = 0, r2m = 0;
+  int k = 0;
+
+  FDVR_HD FDVR_INLINE int next(int n_new, int g, uint32_t tile_seed, const SamplingTables& tabs) {
+    const uint32_t nnew = uint32_t(n_new * n_new);
+    if (n_new == n && g == g_last + 1) {
+      ++w;
+      q += pm;
+      if (q >= nn) q -= nn;
+      if (w >= nn) {  // the next window of the same size
+        ++k;
+        open(tile_seed, tabs);
+        w = 0;
+        q = pm;
+      }
+    } else {
+      // After a jump or a change of size: the window of g from scratch (floor division, g may be negative).
+      n = n_new;
+      nn = nnew;
+      int kk = g >= 0 ? g / int(nnew) : -((-g + int(nnew) - 1) / int(nnew));
+      k = kk;
+      w = uint32_t(g - kk * int(nnew));
+      open(tile_seed, tabs);
+      q = uint32_t((uint64_t(w + 1) * uint64_t(pm)) % uint64_t(nn));
+    }
+    g_last = g;
+    uint32_t idx = uint32_t(tabs.S[q]) + r2m;
+    if (idx >= nn) idx -= nn;
+    return tabs.S[idx];
+  }
+
+ private:
+  FDVR_HD FDVR_INLINE void open(uint32_t tile_seed, const SamplingTables& tabs) {
+    const uint32_t h = hash_u32(tile_seed ^ hash_u32(uint32_t(k) * 0x9e3779b9u + uint32_t(n) * 0x85ebca6bu));
+    pm = tabs.P[h % uint32_t(kPrimeCount)] % nn;
+    r2m = hash_u32(h ^ 0x68e31da4u) % nn;
+  }
+};
+
+// The seed all rays of pixel (px, py)'s 16 x 2 tile share, new for every frame.
+FDVR_HD FDVR_INLINE uint32_t coherent_tile_seed(int px, int py, int width, uint32_t frame, uint32_t seed) {
+  const uint32_t tiles_x = uint32_t(width + 15) / 16u;
+  const uint32_t tile = uint32_t(py / 2) * tiles_x + uint32_t(px / 16);
+  return hash_u32(tile * 0x27d4eb2fu ^ hash_u32(frame * 0xc2b2ae35u ^ hash_u32(seed ^ 0x165667b1u)));
+}
+
 }  // namespace fdvr

@@ -203,6 +203,10 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
     }
     Mwc rng = make_ray_rng(pixel, p.frame, p.seed);
     KernelWindow window;
+    CoherentWindow coherent;
+    uint32_t tile_seed = 0;
+    if constexpr (K == KernelSampling::StochasticCoherent)
+      tile_seed = coherent_tile_seed(px, py, p.camera.width, p.frame, p.seed);
     Vec3 kr{}, ku{};  // index-space image-plane axes scaled by the pixel pitch
     float axis_reach = 0.f;  // see dof_reach_bricks
     if constexpr (kBlur) {
@@ -321,6 +325,7 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
           } else {
             int e;
             if constexpr (K == KernelSampling::Random) e = int(rng.next() % uint32_t(n * n));
+            else if constexpr (K == KernelSampling::StochasticCoherent) e = coherent.next(n, int(kf) + s, tile_seed, tabs);
             else e = window.next(n, rng, tabs);
             Vec3 off = kernel_offset(e, n, pr, pu);
             if constexpr (CountStats) ++cnt.kernel_fetches;

@@ -16,6 +16,7 @@ enum class KernelSampling : int {
   Random = 2,                  // one pseudo-random kernel point per step (aliasing baseline)
   StochasticNoReflection = 3,  // permutation windows, no central reflection
   FullKernel = 4,              // all n^2 kernel points at every step (ground truth)
+  StochasticCoherent = 5,      // the thesis's method with one permutation per warp-sized pixel tile (bench method)
 };
 
 struct Camera {

@@ -3,7 +3,8 @@
 namespace fdvr {
 
 std::string KernelVariant::name() const {
-  static const char* names[] = {"full-focus", "stochastic", "random", "stochastic-no-reflection", "full-kernel"};
+  static const char* names[] = {"full-focus", "stochastic", "random", "stochastic-no-reflection", "full-kernel",
+                                "stochastic-coherent"};
   std::string s = names[int(sampling)];
   if (sampling != KernelSampling::None) s += dof && tfbb ? "+dof+tfbb" : (dof ? "+dof" : "+tfbb");
   if (shading) s += "+shading";

@@ -1,6 +1,6 @@
 // Maps a runtime KernelVariant onto the compiled template variants. `f` is a generic callable taking
 // (integral_constant<KernelSampling>, bool_constant dof, bool_constant tfbb, bool_constant shading).
-// 26 variants: full focus with/without shading, and 4 sampling methods x {DoF, TFBB, DoF+TFBB} x shading.
+// 32 variants: full focus with/without shading, and 5 sampling methods x {DoF, TFBB, DoF+TFBB} x shading.
 #pragma once
 
 #include <type_traits>
@@ -37,6 +37,8 @@ void dispatch_variant(const KernelVariant& v, F&& f) {
       return dispatch_blur_sources<KernelSampling::StochasticNoReflection>(v, f);
     case KernelSampling::FullKernel:
       return dispatch_blur_sources<KernelSampling::FullKernel>(v, f);
+    case KernelSampling::StochasticCoherent:
+      return dispatch_blur_sources<KernelSampling::StochasticCoherent>(v, f);
   }
 }
 

@@ -42,7 +42,9 @@ int run(int argc, char** argv) {
   app.add_option("--scene-dir", o.scene_dir, "folder of the bench's scene files");
   app.add_option("--data", o.data_dir, "shared data folder that relative volume sources are resolved against");
   app.add_option("--methods", methods, "comma-separated: full-focus, stochastic, random, stochastic-no-reflection, "
-                                       "full-kernel, progressive-stochastic, full-pipeline (DoF + TFBB + FBCC)");
+                                       "stochastic-coherent, "
+                                       "full-kernel, progressive-stochastic, progressive-stochastic-coherent, "
+                                       "full-pipeline (DoF + TFBB + FBCC)");
   app.add_option("--progressive", progressive, "frame counts k of progressive-stochastic, comma-separated");
   app.add_option("--sizes", sizes, "comma-separated image sizes WIDTHxHEIGHT");
   app.add_option("--backends", backends, "comma-separated: cpu, cuda (cuda is skipped with a note when absent)");

@@ -43,7 +43,7 @@ nlohmann::json size_json(ImageSize s) { return {s.width, s.height}; }
 nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::string method_label(const CellRecord& c) {
-  return c.method == "progressive-stochastic" ? c.method + " k=" + std::to_string(c.frames) : c.method;
+  return c.method.rfind("progressive-", 0) == 0 ? c.method + " k=" + std::to_string(c.frames) : c.method;
 }
 
 void write_file(const std::filesystem::path& p, const std::string& text) {

@@ -20,7 +20,9 @@ namespace fdvr {
 namespace {
 
 const std::vector<std::string> kMethodNames = {"full-focus", "stochastic", "random", "stochastic-no-reflection",
-                                               "full-kernel", "progressive-stochastic", "full-pipeline"};
+                                               "stochastic-coherent",
+                                               "full-kernel", "progressive-stochastic",
+                                               "progressive-stochastic-coherent", "full-pipeline"};
 
 
 double median(std::vector<double> v) {
@@ -117,10 +119,10 @@ std::vector<BenchMethod> parse_methods(const std::vector<std::string>& names, co
       for (const auto& k : kMethodNames) known += (known.empty() ? "" : ", ") + k;
       throw InputError("unknown method \"" + n + "\" (known: " + known + ")");
     }
-    if (n == "progressive-stochastic") {
+    if (n.rfind("progressive-", 0) == 0) {
       for (int k : progressive) {
         if (k < 1 || k > 65536) throw InputError("progressive frame count " + std::to_string(k) + " is not in 1..65536");
-        out.push_back({n, "stochastic", k});
+        out.push_back({n, n.substr(std::string("progressive-").size()), k});
       }
     } else if (n == "full-pipeline") {
       out.push_back({n, "stochastic", 1, true});
@@ -295,7 +297,7 @@ BenchReport run_bench(const BenchOptions& o) {
                      std::to_string(c.ms_median) + " ms");
           if (o.save_images) {
             std::string png = name + "-" + backend_name + "-" + size_text(size) + "-" + m.name +
-                              (m.name == "progressive-stochastic" ? "-" + std::to_string(m.frames) : "") + ".png";
+                              (m.name.rfind("progressive-", 0) == 0 ? "-" + std::to_string(m.frames) : "") + ".png";
             write_image(img, (std::filesystem::path(o.out_dir) / "images" / png).string());
           }
           cells.push_back(c);

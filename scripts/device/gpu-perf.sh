@@ -50,7 +50,7 @@ bench="$build/app/bench/focusdvr-bench"
 rep=$OUT/reports
 mkdir -p "$rep"
 scenes=phantom-thesis,ct-angio-avm,phantom-large
-methods=full-focus,stochastic,full-kernel,full-pipeline
+methods=full-focus,stochastic,stochastic-coherent,full-kernel,full-pipeline
 reps=5
 if [ "$mode" = quick ]; then reps=3; fi
 step "skipping on"

@@ -105,3 +105,54 @@ TEST(Mwc, PerRaySeedsDiffer) {
 
 }  // namespace
 }  // namespace fdvr
+
+namespace fdvr {
+namespace {
+
+TEST(CoherentWindow, EveryAlignedWindowVisitsEachKernelPointOnce) {
+  HostSamplingTables t = build_sampling_tables(30);
+  SamplingTables tabs = t.view();
+  for (int n : {2, 3, 7, 17, 30}) {
+    const int nn = n * n;
+    CoherentWindow w;
+    // A ray that enters mid-window: from the first aligned window on, each window holds every element once.
+    const int start = 5 * nn + nn / 3;
+    std::vector<int> seen;
+    for (int g = start; g < 9 * nn; ++g) {
+      int e = w.next(n, g, 1234u, tabs);
+      ASSERT_GE(e, 0);
+      ASSERT_LT(e, nn);
+      if (g >= 6 * nn) seen.push_back(e);
+    }
+    for (int k = 0; k < 3; ++k) {
+      std::set<int> window(seen.begin() + k * nn, seen.begin() + (k + 1) * nn);
+      EXPECT_EQ(int(window.size()), nn) << "n=" << n << " window " << k;
+    }
+  }
+}
+
+TEST(CoherentWindow, RaysOfOneTileDrawTheSameElementAtTheSameDepth) {
+  HostSamplingTables t = build_sampling_tables(30);
+  SamplingTables tabs = t.view();
+  const int n = 13;
+  // Two rays of a tile: one enters at g = 40, the other at g = 300 after a jump (skipped steps), and both sample
+  // g = 300..700. The element depends on g and the tile only, not on where the ray started.
+  CoherentWindow a, b;
+  for (int g = 40; g < 300; ++g) a.next(n, g, 99u, tabs);
+  int differ = 0, other_tile_differs = 0;
+  CoherentWindow c;
+  for (int g = 300; g < 700; ++g) {
+    int ea = a.next(n, g, 99u, tabs), eb = b.next(n, g, 99u, tabs), ec = c.next(n, g, 100u, tabs);
+    differ += ea != eb;
+    other_tile_differs += ea != ec;
+  }
+  EXPECT_EQ(differ, 0);
+  EXPECT_GT(other_tile_differs, 300) << "another tile must draw its own permutations";
+  EXPECT_EQ(coherent_tile_seed(0, 0, 64, 3, 1), coherent_tile_seed(15, 1, 64, 3, 1));
+  EXPECT_NE(coherent_tile_seed(0, 0, 64, 3, 1), coherent_tile_seed(16, 0, 64, 3, 1));
+  EXPECT_NE(coherent_tile_seed(0, 0, 64, 3, 1), coherent_tile_seed(0, 2, 64, 3, 1));
+  EXPECT_NE(coherent_tile_seed(0, 0, 64, 3, 1), coherent_tile_seed(0, 0, 64, 4, 1)) << "new draws every frame";
+}
+
+}  // namespace
+}  // namespace fdvr
