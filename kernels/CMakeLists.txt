@@ -13,8 +13,17 @@ target_include_directories(focusdvr_kernels_common PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(focusdvr_kernels_common PRIVATE OpenMP::OpenMP_CXX)
 
 if(FOCUSDVR_CUDA)
-  # The kernel variants are split over translation units (timed, counting) so they compile in parallel.
-  add_library(focusdvr_cuda STATIC render_cuda.cu render_cuda_launch.cu render_cuda_count.cu cuda_green_context.cu)
+  # The kernel variants are split over one translation unit per sampling method and counting flag (generated here,
+  # each including cuda_raycast_variants.cuh) so they compile in parallel.
+  set(fdvr_variant_sources)
+  foreach(k 0 1 2 3 4 5)
+    foreach(c 0 1)
+      set(f ${CMAKE_CURRENT_BINARY_DIR}/raycast_variants_k${k}_c${c}.cu)
+      file(CONFIGURE OUTPUT ${f} CONTENT "#define FDVR_SAMPLING ${k}\n#define FDVR_COUNT ${c}\n#include \"kernels/cuda_raycast_variants.cuh\"\n")
+      list(APPEND fdvr_variant_sources ${f})
+    endforeach()
+  endforeach()
+  add_library(focusdvr_cuda STATIC render_cuda.cu render_cuda_launch.cu cuda_green_context.cu ${fdvr_variant_sources})
   target_link_libraries(focusdvr_cuda PUBLIC focusdvr_kernels_common CUDA::cudart_static)
   target_compile_options(focusdvr_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo>)
   target_compile_definitions(focusdvr_cuda PUBLIC FOCUSDVR_HAVE_CUDA=1)
