@@ -42,10 +42,6 @@ grep -E "Compiling entry|Used [0-9]+ registers" "$OUT/build.log" \
   | paste - - | sort -u > "$OUT/registers.txt"
 step "CPU vs CUDA"
 "$build/tests/kernels/test_gpu_agreement" 2>&1 | grep -vE '^\[ *(RUN|OK) '
-if [ "$mode" != quick ]; then
-  step "renderer suite (CPU) on this machine"
-  "$build/tests/kernels/test_renderer" 2>&1 | tail -3
-fi
 bench="$build/app/bench/focusdvr-bench"
 rep=$OUT/reports
 mkdir -p "$rep"
@@ -58,21 +54,27 @@ step "skipping on"
   --repeats $reps --out "$rep/skip-on" 2>&1 | grep -vE "^scene "
 pack() { tar -C "$rep" -czf "$OUT/report-$1.tgz" "$1" && rm -rf "${rep:?}/$1/"*.png; }
 pack skip-on
+step "16 SMs (green context)"
+"$bench" --data "$data" --backends cuda-sm16 --scenes ct-angio-avm,phantom-large --sizes 1920x1080 \
+  --methods full-focus,stochastic,full-pipeline --repeats $reps --texture-ceiling 256 --out "$rep/sm16" 2>&1 | grep -vE "^scene "
+pack sm16
+step "n = 30 everywhere"
+"$bench" --data "$data" --backends cuda --scenes phantom-thesis,ct-angio-avm --sizes 512x512 \
+  --methods stochastic,full-kernel --repeats 3 --texture-ceiling none --set lens.aperture_mm=300 --out "$rep/n30" 2>&1 | grep -vE "^scene "
+"$bench" --data "$data" --backends cuda --scenes phantom-thesis --sizes 512x512 --methods stochastic,full-kernel \
+  --repeats 3 --texture-ceiling none --set lens.aperture_mm=120 --out "$rep/n30/aperture-120" 2>&1 | grep -vE "^scene "
+pack n30
 step "skipping off (every method)"
 "$bench" --data "$data" --backends cuda --scenes "$scenes" --sizes 512x512,1920x1080 \
   --methods "$methods,random,stochastic-no-reflection" \
   --repeats $reps --texture-ceiling none --set quality.empty_space_skipping=false --out "$rep/skip-off" 2>&1 | grep -vE "^scene "
 pack skip-off
-step "n = 30 everywhere"
-"$bench" --data "$data" --backends cuda --scenes phantom-thesis,ct-angio-avm --sizes 512x512 \
-  --methods stochastic,full-kernel --repeats 3 --texture-ceiling none --set lens.aperture_mm=300 --out "$rep/n30" 2>&1 | grep -vE "^scene "
-pack n30
-step "16 SMs (green context)"
-"$bench" --data "$data" --backends cuda-sm16 --scenes ct-angio-avm,phantom-large --sizes 1920x1080 \
-  --methods full-focus,stochastic,full-pipeline --repeats $reps --texture-ceiling 256 --out "$rep/sm16" 2>&1 | grep -vE "^scene "
-pack sm16
+if [ "$mode" != quick ]; then
+  step "renderer suite (CPU) on this machine"
+  "$build/tests/kernels/test_renderer" 2>&1 | tail -3
+fi
 step "summary"
-for d in skip-on skip-off n30 sm16; do
+for d in skip-on sm16 n30 n30/aperture-120 skip-off; do
   echo "--- $d"
   [ -f "$rep/$d/report.md" ] && sed -n '/## The thesis/,$p' "$rep/$d/report.md" | grep -E "^\| [a-z]" | cut -c1-220
 done
