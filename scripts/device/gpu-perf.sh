@@ -6,6 +6,7 @@
 #   skip-off/    the same with skipping off in every method (the thesis's comparison)
 #   n30/         n = 30 over the whole depth range (aperture 300 mm): stochastic against the full kernel
 #   sm16/        the renderer on 16 SMs through a CUDA green context (the embedded proxy), 1080p
+#   baseline/    with BASE_SRC set (a source tree of an earlier commit): that code's bench on the same cells
 # Usage (source tree in SRC, default .; scans in DATA, default .device-data; header-only deps in .deps):
 #   SRC=.gpu-tree bash .gpu-tree/scripts/device/gpu-perf.sh [quick]
 # Everything lands in $OUT: perf.log, build logs, registers.txt and one tarball per report.
@@ -34,6 +35,15 @@ cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFOCUSDVR_CUDA=
 targets="focusdvr-bench test_gpu_agreement"
 [ "$mode" = quick ] || targets="$targets test_renderer"
 # shellcheck disable=SC2086
+# The baseline (the code before these changes, BASE_SRC) builds beside it, for a same-run before/after.
+base_src=${BASE_SRC:-}
+if [ -n "$base_src" ] && [ -d "$base_src" ]; then
+  (cmake -S "$base_src" -B build-base -G Ninja -DCMAKE_BUILD_TYPE=Release -DFOCUSDVR_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
+     -DFOCUSDVR_DICOM=OFF -DFOCUSDVR_KIOSK=OFF -DFOCUSDVR_INPUT=OFF -DFOCUSDVR_STUDY=OFF -DFOCUSDVR_TESTS=OFF \
+     -DFOCUSDVR_HEADERS_DIR="$root/.deps/include" -DCMAKE_PREFIX_PATH="$root/.deps" >/dev/null 2>&1 &&
+   cmake --build build-base --target focusdvr-bench -j4 >"$OUT/build-base.log" 2>&1) &
+  base_pid=$!
+fi
 cmake --build "$build" --target $targets -j"$(nproc)" >"$OUT/build.log" 2>&1 \
   || { grep -E "error" "$OUT/build.log" | head -40; exit 1; }
 # Registers per ray-cast variant (ptxas -v): occupancy is what hides the texture latency.
@@ -58,6 +68,17 @@ step "16 SMs (green context)"
 "$bench" --data "$data" --backends cuda-sm16 --scenes ct-angio-avm,phantom-large --sizes 1920x1080 \
   --methods full-focus,stochastic,full-pipeline --repeats $reps --texture-ceiling 256 --out "$rep/sm16" 2>&1 | grep -vE "^scene "
 pack sm16
+if [ -n "${base_pid:-}" ]; then
+  step "baseline (BASE_SRC) on the same GPU, same sitting"
+  wait "$base_pid" && [ -x build-base/app/bench/focusdvr-bench ] && {
+    build-base/app/bench/focusdvr-bench --data "$data" --backends cuda --scenes "$scenes" --sizes 512x512,1920x1080 \
+      --methods full-focus,stochastic,full-pipeline --repeats $reps --out "$rep/baseline" 2>&1 | grep -vE "^scene "
+    build-base/app/bench/focusdvr-bench --data "$data" --backends cuda --scenes phantom-thesis,ct-angio-avm \
+      --sizes 512x512,1920x1080 --methods full-focus,stochastic --repeats $reps \
+      --set quality.empty_space_skipping=false --out "$rep/baseline/skip-off" 2>&1 | grep -vE "^scene "
+    pack baseline
+  } || echo "baseline build failed (see build-base.log)"
+fi
 step "n = 30 everywhere"
 "$bench" --data "$data" --backends cuda --scenes phantom-thesis,ct-angio-avm --sizes 512x512 \
   --methods stochastic,full-kernel --repeats 3 --texture-ceiling none --set lens.aperture_mm=300 --out "$rep/n30" 2>&1 | grep -vE "^scene "
@@ -67,14 +88,14 @@ pack n30
 step "skipping off (every method)"
 "$bench" --data "$data" --backends cuda --scenes "$scenes" --sizes 512x512,1920x1080 \
   --methods "$methods,random,stochastic-no-reflection" \
-  --repeats $reps --texture-ceiling none --set quality.empty_space_skipping=false --out "$rep/skip-off" 2>&1 | grep -vE "^scene "
+  --repeats 3 --texture-ceiling none --set quality.empty_space_skipping=false --out "$rep/skip-off" 2>&1 | grep -vE "^scene "
 pack skip-off
 if [ "$mode" != quick ]; then
   step "renderer suite (CPU) on this machine"
   "$build/tests/kernels/test_renderer" 2>&1 | tail -3
 fi
 step "summary"
-for d in skip-on sm16 n30 n30/aperture-120 skip-off; do
+for d in skip-on sm16 baseline baseline/skip-off n30 n30/aperture-120 skip-off; do
   echo "--- $d"
   [ -f "$rep/$d/report.md" ] && sed -n '/## The thesis/,$p' "$rep/$d/report.md" | grep -E "^\| [a-z]" | cut -c1-220
 done
