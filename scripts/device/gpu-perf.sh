@@ -9,7 +9,7 @@
 #   baseline/    with BASE_SRC set (a source tree of an earlier commit): that code's bench on the same cells
 # Usage (source tree in SRC, default .; scans in DATA, default .device-data; header-only deps in .deps):
 #   SRC=.gpu-tree bash .gpu-tree/scripts/device/gpu-perf.sh [quick]
-# Everything lands in $OUT: perf.log, build logs, registers.txt and one tarball per report.
+# Everything lands in $OUT (8 files at most): perf.log, build.log, registers.txt and one tarball per report.
 set -uo pipefail
 OUT=${OUT:-out-perf}
 mkdir -p "$OUT"
@@ -30,8 +30,8 @@ cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFOCUSDVR_CUDA=
   -DFOCUSDVR_DICOM=OFF -DFOCUSDVR_KIOSK=OFF -DFOCUSDVR_INPUT=OFF -DFOCUSDVR_STUDY=OFF -DFOCUSDVR_TESTS=ON \
   -DCMAKE_CUDA_FLAGS="-Xptxas=-v" \
   -DFOCUSDVR_HEADERS_DIR="$root/.deps/include" -DCMAKE_PREFIX_PATH="$root/.deps" \
-  -DFOCUSDVR_GTEST_SOURCE_DIR="$root/.deps/googletest" -DFOCUSDVR_SHARED_DATA="$data" >"$OUT/configure.log" 2>&1 \
-  || { tail -40 "$OUT/configure.log"; exit 1; }
+  -DFOCUSDVR_GTEST_SOURCE_DIR="$root/.deps/googletest" -DFOCUSDVR_SHARED_DATA="$data" >/tmp/gpu-perf-configure.log 2>&1 \
+  || { tail -40 /tmp/gpu-perf-configure.log; exit 1; }
 targets="focusdvr-bench test_gpu_agreement"
 [ "$mode" = quick ] || targets="$targets test_renderer"
 # shellcheck disable=SC2086
@@ -41,7 +41,7 @@ if [ -n "$base_src" ] && [ -d "$base_src" ]; then
   (cmake -S "$base_src" -B build-base -G Ninja -DCMAKE_BUILD_TYPE=Release -DFOCUSDVR_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
      -DFOCUSDVR_DICOM=OFF -DFOCUSDVR_KIOSK=OFF -DFOCUSDVR_INPUT=OFF -DFOCUSDVR_STUDY=OFF -DFOCUSDVR_TESTS=OFF \
      -DFOCUSDVR_HEADERS_DIR="$root/.deps/include" -DCMAKE_PREFIX_PATH="$root/.deps" >/dev/null 2>&1 &&
-   cmake --build build-base --target focusdvr-bench -j4 >"$OUT/build-base.log" 2>&1) &
+   cmake --build build-base --target focusdvr-bench -j4 >/tmp/gpu-perf-build-base.log 2>&1) &
   base_pid=$!
 fi
 cmake --build "$build" --target $targets -j"$(nproc)" >"$OUT/build.log" 2>&1 \
@@ -77,7 +77,7 @@ if [ -n "${base_pid:-}" ]; then
       --sizes 512x512,1920x1080 --methods full-focus,stochastic --repeats $reps \
       --set quality.empty_space_skipping=false --out "$rep/baseline/skip-off" 2>&1 | grep -vE "^scene "
     pack baseline
-  } || echo "baseline build failed (see build-base.log)"
+  } || { echo "baseline build failed:"; grep -E "error" /tmp/gpu-perf-build-base.log | head; }
 fi
 step "n = 30 everywhere"
 "$bench" --data "$data" --backends cuda --scenes phantom-thesis,ct-angio-avm --sizes 512x512 \
