@@ -60,7 +60,8 @@ methods=full-focus,stochastic,stochastic-coherent,full-kernel,full-pipeline
 reps=5
 if [ "$mode" = quick ]; then reps=3; fi
 step "skipping on"
-"$bench" --data "$data" --backends cuda --scenes "$scenes" --sizes 512x512,1920x1080 --methods "$methods" \
+"$bench" --data "$data" --backends cuda --scenes "$scenes" --sizes 512x512,1920x1080 \
+  --methods "$methods,progressive-stochastic,progressive-stochastic-coherent" --progressive 1,2,4,8 \
   --repeats $reps --out "$rep/skip-on" 2>&1 | grep -vE "^scene "
 pack() { tar -C "$rep" -czf "$OUT/report-$1.tgz" "$1" && rm -rf "${rep:?}/$1/"*.png; }
 pack skip-on
