@@ -67,7 +67,7 @@ pack() { tar -C "$rep" -czf "$OUT/report-$1.tgz" "$1" && rm -rf "${rep:?}/$1/"*.
 pack skip-on
 step "16 SMs (green context)"
 "$bench" --data "$data" --backends cuda-sm16 --scenes ct-angio-avm,phantom-large --sizes 1920x1080 \
-  --methods full-focus,stochastic,full-pipeline --repeats $reps --texture-ceiling 256 --out "$rep/sm16" 2>&1 | grep -vE "^scene "
+  --methods full-focus,stochastic,full-pipeline --repeats $reps --texture-ceiling none --out "$rep/sm16" 2>&1 | grep -vE "^scene "
 pack sm16
 if [ -n "${base_pid:-}" ]; then
   step "baseline (BASE_SRC) on the same GPU, same sitting"
