@@ -5,6 +5,11 @@ set(FOCUSDVR_HEADERS_DIR "" CACHE PATH "Extra include folder with header-only de
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Threads REQUIRED)
+# Highway (libhwy-dev): the CPU packet caster's SIMD with run-time target dispatch (kernels/cpu_packet_caster.cpp).
+find_package(hwy QUIET)
+if(NOT hwy_FOUND)
+  message(STATUS "Highway (libhwy-dev) not found: the CPU renders full focus with the per-pixel reference caster only")
+endif()
 
 add_library(focusdvr_headers INTERFACE)
 if(FOCUSDVR_HEADERS_DIR)

@@ -20,8 +20,14 @@ if(FOCUSDVR_CUDA)
 endif()
 
 # focusdvr_core: what tools link: both backends behind make_renderer().
-add_library(focusdvr_core STATIC renderer.cpp render_cpu.cpp)
+# The CPU's SIMD packet caster: Highway compiles cpu_packet_caster.cpp once per target and picks one at run time.
+add_library(focusdvr_core STATIC renderer.cpp render_cpu.cpp cpu_packet_tables.cpp)
 target_link_libraries(focusdvr_core PUBLIC focusdvr_kernels_common OpenMP::OpenMP_CXX)
+if(hwy_FOUND)
+  target_sources(focusdvr_core PRIVATE cpu_packet_caster.cpp)
+  target_link_libraries(focusdvr_core PUBLIC hwy::hwy)
+  target_compile_definitions(focusdvr_core PUBLIC FOCUSDVR_HAVE_HWY=1)
+endif()
 if(FOCUSDVR_CUDA)
   target_link_libraries(focusdvr_core PUBLIC focusdvr_cuda)
 endif()

@@ -1,10 +1,13 @@
-// The CPU backend: the shared ray caster over all pixels, rows spread over threads with OpenMP.
+// The CPU backend: full-focus frames go to the SIMD packet caster (cpu_packet.h) over 16 x 16 pixel tiles that
+// threads take dynamically; every other frame, and any frame with RenderParams::cpu_reference_path, runs the
+// shared per-pixel caster (raycast.h) over rows spread over threads with OpenMP.
 #include <omp.h>
 
 #include <array>
 #include <chrono>
 #include <stdexcept>
 
+#include "cpu_packet.h"
 #include "cpu_sampler.h"
 #include "raycast.h"
 #include "renderer.h"
@@ -20,17 +23,22 @@ class CpuRenderer final : public Renderer {
   CpuRenderer() : tables_(build_sampling_tables(kMaxKernel)) {}
   Backend backend() const override { return Backend::Cpu; }
   std::string device_name() const override {
-    return "CPU, " + std::to_string(omp_get_max_threads()) + " threads";
+    return "CPU, " + std::to_string(omp_get_max_threads()) + " threads, SIMD " + packet_caster_target();
   }
   void set_volume(const Volume& v) override {
     volume_ = &v;
     sampler_ = {v.voxels.data(), v.dims.x, v.dims.y, v.dims.z};
     skip_map_.build_minmax(v);
+    volume16_built_ = false;  // built on the first frame the packet caster renders
+    direct_.step_mm = -1.f;
+    brick32_.clear();
   }
   void set_transfer(const TransferTable& t) override {
     table_ = t;
     alpha_ds_ = -1.f;
     skip_map_.invalidate();
+    direct_.step_mm = -1.f;
+    brick32_.clear();
   }
 
   double render(const RenderParams& p, bool accumulate, RenderStats* stats) override {
@@ -56,8 +64,22 @@ class CpuRenderer final : public Renderer {
     SkipGridView skip;
     if (p.empty_space_skipping) {
       const float reach = variant.sampling != KernelSampling::None ? p.blur_reach_index : 0.f;
-      skip_map_.update(table_);
+      if (skip_map_.update(table_)) brick32_.clear();
       skip = skip_map_.view(reach);
+    }
+    if (!p.cpu_reference_path && variant.sampling == KernelSampling::None && !volume16_built_) {
+      volume16_.build(*volume_);
+      volume16_built_ = true;
+    }
+    if (volume16_built_ && packet_caster_renders(p, variant, volume16_)) {
+      const uint64_t steps = render_packets(p, tf, skip);
+      if (stats) {
+        stats->rays = uint64_t(W) * uint64_t(H);
+        stats->steps = stats->volume_fetches = steps;  // one fetch per step in full focus
+        stats->kernel_fetches = 0;
+      }
+      accumulate_frame(accumulate);
+      return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     }
     dispatch_variant(variant, [&](auto k, auto dof, auto tfbb, auto shade) {
       constexpr KernelSampling K = decltype(k)::value;
@@ -120,6 +142,28 @@ class CpuRenderer final : public Renderer {
   }
 
  private:
+  // Full focus through the packet caster; returns the ray steps taken.
+  uint64_t render_packets(const RenderParams& p, const TransferTableView& tf, const SkipGridView& skip) {
+    if (direct_.step_mm != p.step_mm) direct_.build(tf, volume16_, p.step_mm);
+    if (skip.distance && brick32_.empty()) {
+      const std::vector<uint8_t>& dist = skip_map_.distances();
+      brick32_.assign(dist.begin(), dist.end());
+    }
+    PacketFrame f;
+    f.p = &p;
+    f.vol = &volume16_;
+    f.table = &direct_;
+    f.skip = skip;
+    f.brick_distance = skip.distance ? brick32_.data() : nullptr;
+    f.out = frame_.pixels.data();
+    const int tiles_x = (p.camera.width + kTileSize - 1) / kTileSize;
+    const int tiles = tiles_x * ((p.camera.height + kTileSize - 1) / kTileSize);
+    uint64_t steps = 0;
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : steps)
+    for (int t = 0; t < tiles; ++t) steps += render_packet_tile(f, (t % tiles_x) * kTileSize, (t / tiles_x) * kTileSize);
+    return steps;
+  }
+
   void accumulate_frame(bool accumulate) {
     const size_t n = frame_.pixels.size();
     if (!accumulate || sum_.size() != n) {
@@ -139,6 +183,10 @@ class CpuRenderer final : public Renderer {
   HostSamplingTables tables_;
   const Volume* volume_ = nullptr;
   CpuSampler sampler_;
+  Volume16 volume16_;
+  bool volume16_built_ = false;
+  DirectTable direct_;               // for the current TF, volume encoding and step (step_mm < 0: stale)
+  std::vector<int32_t> brick32_;     // the skip grid's distances for gathers (empty: stale)
   TransferTable table_;
   EmptySpaceMap skip_map_;
   std::vector<float> alpha_;  // per-entry opacity at alpha_ds_

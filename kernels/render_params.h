@@ -71,6 +71,9 @@ struct RenderParams {
   // occupancy by this much when blur is active.
   float blur_reach_index = 0.f;
   bool empty_space_skipping = true;
+  // CPU backend only: render with the per-pixel reference caster even where the SIMD packet caster applies
+  // (kernels/cpu_packet.h); the CUDA backend ignores it.
+  bool cpu_reference_path = false;
 };
 
 struct RenderStats {

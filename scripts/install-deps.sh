@@ -10,9 +10,11 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   # renderer, loaders, tools
   libnifti-dev zlib1g-dev libgdcm-dev libgdcm-tools libtomlplusplus-dev libcli11-dev libspdlog-dev libfmt-dev
-  libpng-dev nlohmann-json3-dev libtbb-dev
+  libpng-dev nlohmann-json3-dev libtbb-dev libhwy-dev
   # tests and peers
   libgtest-dev libgmock-dev dcm2niix
+  # benchmark peer (scripts/bench/vtk-compare.py): VTK's CPU ray caster
+  python3-vtk9 python3-numpy
   # kiosk display and HUD
   libegl-dev libgles-dev libglfw3-dev libdrm-dev libgbm-dev libimgui-dev libsystemd-dev
   libegl-mesa0 libgl1-mesa-dri libgles2 xvfb xauth

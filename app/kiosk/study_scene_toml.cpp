@@ -117,6 +117,7 @@ std::string scene_to_toml(const Scene& s, const std::string& relative_to_dir) {
   quality.insert("frames", s.quality.frames);
   quality.insert("jitter", s.quality.jitter);
   quality.insert("empty_space_skipping", s.quality.empty_space_skipping);
+  quality.insert("cpu_caster", s.quality.cpu_caster);
   root.insert("quality", quality);
 
   std::ostringstream out;

@@ -74,6 +74,7 @@ struct QualitySpec {
   int frames = 1;           // progressive frames averaged for a still image
   bool jitter = true;
   bool empty_space_skipping = true;  // jump over bricks the TF makes fully transparent (image unchanged)
+  std::string cpu_caster = "simd";   // CPU full focus: "simd" (packet caster) or "reference" (per-pixel caster)
 };
 
 struct Scene {

@@ -163,6 +163,7 @@ void parse_quality(TomlReader r, QualitySpec& q) {
   q.frames = r.integer("frames", q.frames, 1, 1 << 16);
   q.jitter = r.boolean("jitter", q.jitter);
   q.empty_space_skipping = r.boolean("empty_space_skipping", q.empty_space_skipping);
+  q.cpu_caster = r.choice("cpu_caster", q.cpu_caster, {"simd", "reference"});
   r.finish();
 }
 

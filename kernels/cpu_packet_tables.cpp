@@ -1,0 +1,81 @@
+// The packet caster's data: the 16-bit volume and the direct transfer table (cpu_packet.h).
+#include <algorithm>
+#include <cmath>
+
+#include "cpu_packet.h"
+#include "raycast.h"
+
+namespace fdvr {
+
+void Volume16::build(const Volume& v) {
+  nx = v.dims.x;
+  ny = v.dims.y;
+  nz = v.dims.z;
+  const int64_t px = int64_t(nx) + 1, py = int64_t(ny) + 1, pz = int64_t(nz) + 1;
+  // Gathers take 32-bit byte offsets: the padded array (2 bytes a code) must stay below 2^31 bytes.
+  fits = nx > 0 && ny > 0 && nz > 0 && px * py * pz < (int64_t(1) << 30) - 4;
+  codes.clear();
+  if (!fits) return;
+  row = px;
+  slice = px * py;
+  float vlo, vhi;
+  value_range(v, vlo, vhi);
+  if (!(vhi > vlo)) vhi = vlo + 1.f;
+  lo = vlo;
+  scale = float(65535.0 / (double(vhi) - double(vlo)));
+  codes.assign(size_t(px * py * pz) + 2, 0);  // +2: a 32-bit load at the last code stays inside
+  const float* src = v.voxels.data();
+  const float s = scale, l = lo;
+#pragma omp parallel for schedule(static)
+  for (int64_t k = 0; k < pz; ++k) {
+    const int64_t kk = std::min<int64_t>(k, nz - 1);
+    for (int64_t j = 0; j < py; ++j) {
+      const int64_t jj = std::min<int64_t>(j, ny - 1);
+      const float* in = src + (kk * ny + jj) * nx;
+      uint16_t* out = codes.data() + k * slice + j * row;
+      for (int64_t i = 0; i < px; ++i) {
+        const float u = std::nearbyint((in[std::min<int64_t>(i, nx - 1)] - l) * s);
+        out[i] = uint16_t(std::clamp(u, 0.f, 65535.f));
+      }
+    }
+  }
+}
+
+void DirectTable::build(const TransferTableView& tf, const Volume16& vol, float step) {
+  alpha.resize(kDirectTableSize);
+  r.resize(kDirectTableSize);
+  g.resize(kDirectTableSize);
+  b.resize(kDirectTableSize);
+  sigma.resize(kDirectTableSize);
+  step_mm = step;
+  for (int m = 0; m < kDirectTableSize; ++m) {
+    const float code = float((m << kDirectTableShift) + (1 << (kDirectTableShift - 1)));
+    const float v = vol.lo + code / vol.scale;
+    // The reference classification at the bin's centre; tf.alpha_nominal is the frame's full-step opacity.
+    const Sample s = classify(tf, v, tf.nominal_ds);
+    alpha[m] = s.a;
+    r[m] = s.c.x;
+    g[m] = s.c.y;
+    b[m] = s.c.z;
+    // Extinction for the clipped first and last segments, interpolated exactly as classify does.
+    float f = clampf((v - tf.v0) * tf.inv_dv, 0.f, float(tf.size - 1));
+    int i = std::min(int(f), tf.size - 2);
+    sigma[m] = lerpf(tf.rgb_sigma[i].w, tf.rgb_sigma[i + 1].w, f - float(i));
+  }
+}
+
+#if !defined(FOCUSDVR_HAVE_HWY)
+// Built without Highway: the packet caster is absent and the reference caster renders every frame.
+uint64_t render_packet_tile(const PacketFrame&, int, int) { return 0; }
+std::string packet_caster_target() { return "none (built without Highway)"; }
+#endif
+
+bool packet_caster_renders(const RenderParams& p, const KernelVariant& variant, const Volume16& vol) {
+#if !defined(FOCUSDVR_HAVE_HWY)
+  return false;
+#endif
+  return !p.cpu_reference_path && vol.fits && variant.sampling == KernelSampling::None && !variant.shading &&
+         p.fbcc == FbccMode::None;
+}
+
+}  // namespace fdvr
