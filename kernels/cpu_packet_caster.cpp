@@ -264,5 +264,12 @@ uint64_t render_packet_tile(const PacketFrame& f, int x0, int y0) {
 
 std::string packet_caster_target() { return HWY_DYNAMIC_DISPATCH(TargetHere)(); }
 
+std::vector<int64_t> packet_caster_targets() {
+  std::vector<int64_t> out;
+  // HWY_TARGETS here is what this file was compiled for (with HWY_DISABLED_TARGETS applied).
+  for (int64_t t = HWY_TARGETS & hwy::SupportedTargets(); t != 0; t &= t - 1) out.push_back(t & -t);
+  return out;
+}
+
 }  // namespace fdvr
 #endif

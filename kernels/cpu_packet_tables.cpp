@@ -41,6 +41,17 @@ void Volume16::build(const Volume& v) {
   }
 }
 
+// Whether the reference opacity is exactly 0 somewhere in the value interval [a, b]: the baked table is piecewise
+// linear and non-negative, so it is 0 somewhere there iff it is 0 at an end or at a table entry inside.
+static bool reaches_zero(const TransferTableView& tf, float a, float b) {
+  if (classify(tf, a, tf.nominal_ds).a == 0.f || classify(tf, b, tf.nominal_ds).a == 0.f) return true;
+  const int i0 = std::max(0, int(std::ceil((a - tf.v0) * tf.inv_dv)));
+  const int i1 = std::min(tf.size - 1, int(std::floor((b - tf.v0) * tf.inv_dv)));
+  for (int i = i0; i <= i1; ++i)
+    if (tf.alpha_nominal[i] == 0.f) return true;
+  return false;
+}
+
 void DirectTable::build(const TransferTableView& tf, const Volume16& vol, float step) {
   alpha.resize(kDirectTableSize);
   r.resize(kDirectTableSize);
@@ -48,8 +59,9 @@ void DirectTable::build(const TransferTableView& tf, const Volume16& vol, float 
   b.resize(kDirectTableSize);
   sigma.resize(kDirectTableSize);
   step_mm = step;
+  const float bin_codes = float(1 << kDirectTableShift);
   for (int m = 0; m < kDirectTableSize; ++m) {
-    const float code = float((m << kDirectTableShift) + (1 << (kDirectTableShift - 1)));
+    const float code = (float(m) + 0.5f) * bin_codes;
     const float v = vol.lo + code / vol.scale;
     // The reference classification at the bin's centre; tf.alpha_nominal is the frame's full-step opacity.
     const Sample s = classify(tf, v, tf.nominal_ds);
@@ -61,6 +73,13 @@ void DirectTable::build(const TransferTableView& tf, const Volume16& vol, float 
     float f = clampf((v - tf.v0) * tf.inv_dv, 0.f, float(tf.size - 1));
     int i = std::min(int(f), tf.size - 2);
     sigma[m] = lerpf(tf.rgb_sigma[i].w, tf.rgb_sigma[i + 1].w, f - float(i));
+    // A bin that touches a value the reference makes fully transparent is transparent: then every sample the
+    // reference composites with opacity exactly 0 (those empty-space skipping may drop) is 0 here too, and
+    // skipping never changes this caster's image either. The bin is widened by one code on each side for the
+    // 16-bit rounding of the sample value.
+    const float a_lo = vol.lo + (float(m) * bin_codes - 1.f) / vol.scale;
+    const float a_hi = vol.lo + (float(m + 1) * bin_codes + 1.f) / vol.scale;
+    if (reaches_zero(tf, a_lo, a_hi)) alpha[m] = sigma[m] = 0.f;
   }
 }
 
@@ -68,6 +87,7 @@ void DirectTable::build(const TransferTableView& tf, const Volume16& vol, float 
 // Built without Highway: the packet caster is absent and the reference caster renders every frame.
 uint64_t render_packet_tile(const PacketFrame&, int, int) { return 0; }
 std::string packet_caster_target() { return "none (built without Highway)"; }
+std::vector<int64_t> packet_caster_targets() { return {}; }
 #endif
 
 bool packet_caster_renders(const RenderParams& p, const KernelVariant& variant, const Volume16& vol) {

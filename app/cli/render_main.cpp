@@ -83,6 +83,15 @@ int run(int argc, char** argv) {
     j["dims"] = {volume.dims.x, volume.dims.y, volume.dims.z};
     j["image"] = {params.camera.width, params.camera.height};
     j["step_mm"] = params.step_mm;
+    // The view exactly as the renderer casts it (patient mm, LPS), so peers can be given the same camera.
+    const fdvr::Camera& c = params.camera;
+    auto vec = [](fdvr::Vec3 v) { return nlohmann::json::array({v.x, v.y, v.z}); };
+    j["camera"] = {{"position", vec(c.position)}, {"right", vec(c.right)}, {"up", vec(c.up)},
+                   {"forward", vec(c.forward)}, {"pixel_pitch", c.pixel_pitch}};
+    const fdvr::Affine& m = volume.index_to_patient;
+    j["index_to_patient"] = {{m.A.m[0][0], m.A.m[0][1], m.A.m[0][2], m.t.x},
+                             {m.A.m[1][0], m.A.m[1][1], m.A.m[1][2], m.t.y},
+                             {m.A.m[2][0], m.A.m[2][1], m.A.m[2][2], m.t.z}};
     j["frames"] = scene.quality.frames;
     j["lens"] = {{"aperture_mm", params.lens.aperture_mm}, {"focus_mm", params.lens.focus_mm},
                  {"half_range_mm", params.lens.half_range_mm}, {"n_max", params.lens.n_max}};

@@ -6,3 +6,7 @@ target_link_libraries(test_renderer PRIVATE focusdvr_scene)
 # CPU against CUDA: skips with a reason where no GPU is present (CI); runs on the device machine.
 focusdvr_add_test(test_gpu_agreement test_gpu_agreement.cpp)
 target_link_libraries(test_gpu_agreement PRIVATE focusdvr_scene)
+
+# The CPU's SIMD packet caster against the reference caster, on every SIMD target this machine runs.
+focusdvr_add_test(test_cpu_packet test_cpu_packet.cpp)
+target_link_libraries(test_cpu_packet PRIVATE focusdvr_scene)

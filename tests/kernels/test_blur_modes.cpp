@@ -31,7 +31,9 @@ bool in_far_only(int x, int y, int, int h) { return x >= 46 && x <= 59 && y >= h
 
 TEST(Tfbb, SharpMaterialIsIdenticalToFullFocusWhereOnlyItIsSeen) {
   Volume v = test::two_blocks();
-  test::Rendered full = render_volume(v, test::kTwoBlocksScene);
+  // The per-pixel caster's full focus: the TFBB variant is that caster too (the CPU packet caster's full focus
+  // agrees only to its 16-bit quantization, tests/kernels/test_cpu_packet.cpp).
+  test::Rendered full = render_volume(v, test::kTwoBlocksScene, {"quality.cpu_caster=\"reference\""});
   for (const char* method : {"stochastic", "full-kernel"}) {
     // TFBB alone with the given method: DoF+TFBB with zero aperture.
     test::Rendered tfbb = render_volume(v, test::kTwoBlocksScene,
