@@ -37,7 +37,10 @@ constexpr int kDirectTableShift = 4;
 constexpr int kDirectTableSize = 65536 >> kDirectTableShift;
 
 struct DirectTable {
-  std::vector<float> alpha, r, g, b, sigma;  // opacity of a full step, colour, extinction per mm
+  std::vector<float> alpha, sigma;  // opacity of a full step, extinction per mm
+  // Colour as unsigned normalized r (11 bits) | g (11 bits) << 11 | b (10 bits) << 22: one gather instead of
+  // three (error <= 1/4094 in r and g, 1/2046 in b).
+  std::vector<uint32_t> rgb;
   float step_mm = -1.f;
   void build(const TransferTableView& tf, const Volume16& vol, float step_mm);
 };
@@ -56,12 +59,9 @@ struct PacketFrame {
 // FBCC, on a volume whose 16-bit copy fits 32-bit offsets, unless the scene asks for the reference path.
 bool packet_caster_renders(const RenderParams& p, const KernelVariant& variant, const Volume16& vol);
 
-// Pixel tiles the frame is cut into; threads take tiles dynamically (rays in a tile are coherent in memory).
-constexpr int kTileSize = 16;
-
-// Renders the tile with top-left pixel (x0, y0) (clipped to the image); returns the ray steps taken (the
-// reference's RenderStats.steps: sampled steps, not skipped ones).
-uint64_t render_packet_tile(const PacketFrame& f, int x0, int y0);
+// Renders the pixels [x0, x1) x [y0, y1) (clipped to the image); returns the ray steps taken (the reference's
+// RenderStats.steps: sampled steps, not skipped ones). Threads take such tiles dynamically.
+uint64_t render_packet_tile(const PacketFrame& f, int x0, int y0, int x1, int y1);
 
 // The SIMD target the dispatcher picks on this machine ("AVX3", "AVX2", "EMU128", ...), for the device name.
 std::string packet_caster_target();

@@ -7,7 +7,8 @@
 // the packet ends when every lane has. What differs is how a sample is fetched and classified:
 // - trilinear from the 16-bit copy: one 32-bit gather returns both x-neighbours of a cell corner, so a sample is
 //   4 gathers; when no lane has moved to another cell since its last fetch, the 8 corners are reused;
-// - the transfer table is indexed by the sample's code directly (DirectTable): 4 gathers, no interpolation;
+// - the transfer table is indexed by the sample's code directly (DirectTable): 2 gathers (opacity, packed
+//   colour), no interpolation;
 // - the clipped first and last segment of a ray take 1 - exp(-sigma ds) like the reference.
 // Targets: AVX-512 (AVX3), AVX2 and the 128-bit baseline; SSSE3/SSE4 would only lengthen the build.
 #ifndef HWY_DISABLED_TARGETS
@@ -122,7 +123,14 @@ static uint64_t TracePacket(const PacketFrame& f, const LaneRays& L) {
   const VI row2 = hn::Set(di, int32_t(2 * vol.row)), slice2 = hn::Set(di, int32_t(2 * vol.slice));
   const VI lo16 = hn::Set(di, 0xFFFF), last_bin = hn::Set(di, kDirectTableSize - 1);
   const VF code_to_bin = hn::Set(d, 1.f / float(1 << kDirectTableShift));
-  const int32_t* codes = reinterpret_cast<const int32_t*>(vol.codes.data());
+  // Plain pointers, loaded once: the compiler cannot keep vector members in registers across the stores below.
+  const int32_t* const codes = reinterpret_cast<const int32_t*>(vol.codes.data());
+  const float* const tab_alpha = tab.alpha.data();
+  const float* const tab_sigma = tab.sigma.data();
+  const int32_t* const tab_rgb = reinterpret_cast<const int32_t*>(tab.rgb.data());
+  const int32_t* const bricks = f.brick_distance;
+  const VI mask11 = hn::Set(di, 2047);
+  const VF unorm11 = hn::Set(d, 1.f / 2047.f), unorm10 = hn::Set(d, 1.f / 1023.f);
   const bool skipping = f.skip.distance != nullptr;
   const int nbx = f.skip.bricks.x, nby = f.skip.bricks.y, nbz = f.skip.bricks.z;
 
@@ -156,7 +164,7 @@ static uint64_t TracePacket(const PacketFrame& f, const LaneRays& L) {
                                  hn::Set(di, nbx)),
                          hn::ConvertTo(di, bx));
         idx = hn::IfThenElseZero(hn::RebindMask(di, check), idx);
-        const VF dist = hn::Max(hn::ConvertTo(d, hn::GatherIndex(di, f.brick_distance, idx)), outside);
+        const VF dist = hn::Max(hn::ConvertTo(d, hn::GatherIndex(di, bricks, idx)), outside);
         const auto empty = hn::And(check, hn::Gt(dist, zero));
         const VF texit = hn::Max(hn::Min(hn::Min(AxisExit(d, x, ox, dx), AxisExit(d, y, oy, dy)),
                                          hn::Min(AxisExit(d, z, oz, dz), hn::Set(d, 3.0e38f))),
@@ -193,13 +201,15 @@ static uint64_t TracePacket(const PacketFrame& f, const LaneRays& L) {
                c11 = lerp(c11a, c11b, fx);
       const VF code = lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
       const VI bin = hn::IfThenElseZero(valid_i, hn::Min(hn::ConvertTo(di, hn::Mul(code, code_to_bin)), last_bin));
-      VF a = hn::GatherIndex(d, tab.alpha.data(), bin);
-      const VF r = hn::GatherIndex(d, tab.r.data(), bin), g = hn::GatherIndex(d, tab.g.data(), bin),
-               b = hn::GatherIndex(d, tab.b.data(), bin);
+      VF a = hn::GatherIndex(d, tab_alpha, bin);
+      const VI rgb = hn::GatherIndex(di, tab_rgb, bin);
+      const VF r = hn::Mul(hn::ConvertTo(d, hn::And(rgb, mask11)), unorm11);
+      const VF g = hn::Mul(hn::ConvertTo(d, hn::And(hn::ShiftRight<11>(rgb), mask11)), unorm11);
+      const VF b = hn::Mul(hn::ConvertTo(d, hn::BitCast(di, hn::ShiftRight<22>(hn::BitCast(du, rgb)))), unorm10);
       // The clipped first and last segments: opacity from the extinction and their own length.
       const auto clipped = hn::And(valid, hn::Ne(ds, step));
       if (!hn::AllFalse(d, clipped)) {
-        hn::Store(hn::GatherIndex(d, tab.sigma.data(), bin), d, sig_l);
+        hn::Store(hn::GatherIndex(d, tab_sigma, bin), d, sig_l);
         hn::Store(ds, d, ds_l);
         hn::Store(hn::IfThenElse(clipped, hn::Set(d, -1.f), a), d, a_l);
         for (size_t l = 0; l < N; ++l)
@@ -230,11 +240,10 @@ static uint64_t TracePacket(const PacketFrame& f, const LaneRays& L) {
   return steps;
 }
 
-uint64_t RenderTile(const PacketFrame& f, int x0, int y0) {
+uint64_t RenderTile(const PacketFrame& f, int x0, int y0, int x1, int y1) {
   const hn::ScalableTag<float> d;
   const int N = int(hn::Lanes(d));
   const int pw = N >= 4 ? 4 : N, ph = N / pw;  // packet shape in pixels
-  const int x1 = x0 + kTileSize, y1 = y0 + kTileSize;
   const int W = f.p->camera.width, H = f.p->camera.height;
   LaneRays L;
   uint64_t steps = 0;
@@ -258,8 +267,8 @@ namespace fdvr {
 HWY_EXPORT(RenderTile);
 HWY_EXPORT(TargetHere);
 
-uint64_t render_packet_tile(const PacketFrame& f, int x0, int y0) {
-  return HWY_DYNAMIC_DISPATCH(RenderTile)(f, x0, y0);
+uint64_t render_packet_tile(const PacketFrame& f, int x0, int y0, int x1, int y1) {
+  return HWY_DYNAMIC_DISPATCH(RenderTile)(f, x0, y0, x1, y1);
 }
 
 std::string packet_caster_target() { return HWY_DYNAMIC_DISPATCH(TargetHere)(); }

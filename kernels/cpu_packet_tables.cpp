@@ -54,10 +54,9 @@ static bool reaches_zero(const TransferTableView& tf, float a, float b) {
 
 void DirectTable::build(const TransferTableView& tf, const Volume16& vol, float step) {
   alpha.resize(kDirectTableSize);
-  r.resize(kDirectTableSize);
-  g.resize(kDirectTableSize);
-  b.resize(kDirectTableSize);
+  rgb.resize(kDirectTableSize);
   sigma.resize(kDirectTableSize);
+  auto unorm = [](float c, float top) { return uint32_t(std::lround(clampf(c, 0.f, 1.f) * top)); };
   step_mm = step;
   const float bin_codes = float(1 << kDirectTableShift);
   for (int m = 0; m < kDirectTableSize; ++m) {
@@ -66,9 +65,7 @@ void DirectTable::build(const TransferTableView& tf, const Volume16& vol, float 
     // The reference classification at the bin's centre; tf.alpha_nominal is the frame's full-step opacity.
     const Sample s = classify(tf, v, tf.nominal_ds);
     alpha[m] = s.a;
-    r[m] = s.c.x;
-    g[m] = s.c.y;
-    b[m] = s.c.z;
+    rgb[m] = unorm(s.c.x, 2047.f) | unorm(s.c.y, 2047.f) << 11 | unorm(s.c.z, 1023.f) << 22;
     // Extinction for the clipped first and last segments, interpolated exactly as classify does.
     float f = clampf((v - tf.v0) * tf.inv_dv, 0.f, float(tf.size - 1));
     int i = std::min(int(f), tf.size - 2);
@@ -85,7 +82,7 @@ void DirectTable::build(const TransferTableView& tf, const Volume16& vol, float 
 
 #if !defined(FOCUSDVR_HAVE_HWY)
 // Built without Highway: the packet caster is absent and the reference caster renders every frame.
-uint64_t render_packet_tile(const PacketFrame&, int, int) { return 0; }
+uint64_t render_packet_tile(const PacketFrame&, int, int, int, int) { return 0; }
 std::string packet_caster_target() { return "none (built without Highway)"; }
 std::vector<int64_t> packet_caster_targets() { return {}; }
 #endif

@@ -156,11 +156,17 @@ class CpuRenderer final : public Renderer {
     f.skip = skip;
     f.brick_distance = skip.distance ? brick32_.data() : nullptr;
     f.out = frame_.pixels.data();
-    const int tiles_x = (p.camera.width + kTileSize - 1) / kTileSize;
-    const int tiles = tiles_x * ((p.camera.height + kTileSize - 1) / kTileSize);
+    // 16 x 16 tiles: on engine and ct-angio-avm at 512^2 faster than 8x8, 32x8, 64x4 and 32x16 (focusdvr-bench
+    // full focus, interleaved, this 2-core machine; see results/cpu-vtk-2026-12-15).
+    constexpr int TW = 16, TH = 16;
+    const int tiles_x = (p.camera.width + TW - 1) / TW;
+    const int tiles = tiles_x * ((p.camera.height + TH - 1) / TH);
     uint64_t steps = 0;
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : steps)
-    for (int t = 0; t < tiles; ++t) steps += render_packet_tile(f, (t % tiles_x) * kTileSize, (t / tiles_x) * kTileSize);
+    for (int t = 0; t < tiles; ++t) {
+      const int x0 = (t % tiles_x) * TW, y0 = (t / tiles_x) * TH;
+      steps += render_packet_tile(f, x0, y0, x0 + TW, y0 + TH);
+    }
     return steps;
   }
 
