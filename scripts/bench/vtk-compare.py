@@ -14,13 +14,19 @@ camera: the pixels VTK covers must be the pixels our rays cover.
 Needs Debian's python3-vtk9 and python3-numpy and an X display (run under xvfb-run), and built focusdvr-render and
 focusdvr-bench (CUDA off is fine):
 
-    xvfb-run -a scripts/bench/vtk-compare.py --build build --rounds 3 --repeats 5 --json OUT.json
+    xvfb-run -a scripts/bench/vtk-compare.py --build build --rounds 6 --repeats 3 --json OUT.json
+
+Times: wall ms per frame (VTK: around vtkRenderWindow::Render, which includes drawing the cast image; also the
+mapper's own GetTimeToDraw; focusdvr: focusdvr-bench's CPU full-focus cell, the renderer's frame time), and CPU ms
+per frame (user + system of all threads: VTK in this process, focusdvr from focusdvr-render runs with 1 and 1 + R
+frames), which other load on a shared machine disturbs less than wall time.
 
 Prints a Markdown report on stdout (progress on stderr)."""
 import argparse
 import json
 import math
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -140,14 +146,16 @@ class VtkScene:
         self.size = size
 
     def time_frames(self, repeats):
-        wall, cast = [], []
+        """Wall ms per frame, the mapper's own ray-cast ms, and CPU ms (all threads of this process) per frame."""
+        wall, cast, cpu = [], [], []
         for _ in range(repeats):
             self.volume.Modified()
-            t = time.perf_counter()
+            c, t = time.process_time(), time.perf_counter()
             self.win.Render()
             wall.append((time.perf_counter() - t) * 1000.0)
+            cpu.append((time.process_time() - c) * 1000.0)
             cast.append(self.mapper.GetTimeToDraw() * 1000.0)  # the ray cast alone, as the mapper measured it
-        return wall, cast
+        return wall, cast, cpu
 
     def red(self):
         grab = vtk.vtkWindowToImageFilter()
@@ -236,6 +244,28 @@ def our_chord_samples(view, dims, size, step, lo_pad):
     return (chord / step)[::-1, :]  # bottom row first
 
 
+def child_cpu_ms(cmd):
+    """CPU time (user + system, all threads) of a child process, in ms."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    subprocess.check_call(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return 1000.0 * ((after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime))
+
+
+def our_cpu_per_frame(build, scene_file, volume, size, step, frames, baseline_ms, tmp):
+    """focusdvr's CPU ms per full-focus frame: focusdvr-render with 1 + frames frames, less the 1-frame run's CPU
+    time (loading, set-up, the first frame), divided by frames."""
+    cmd = [os.path.join(build, "app/cli/focusdvr-render"), scene_file, "--volume", volume,
+           "--out", os.path.join(tmp, "cpu.pfm"), "--frames", str(1 + frames)] + our_settings(size, step)
+    return (child_cpu_ms(cmd) - baseline_ms) / frames
+
+
+def our_cpu_baseline(build, scene_file, volume, size, step, tmp):
+    cmd = [os.path.join(build, "app/cli/focusdvr-render"), scene_file, "--volume", volume,
+           "--out", os.path.join(tmp, "cpu.pfm"), "--frames", "1"] + our_settings(size, step)
+    return min(child_cpu_ms(cmd) for _ in range(3))
+
+
 def bench_once(build, data, scene, size, step, repeats, out):
     """focusdvr-bench's CPU full-focus cell for one scene: median ms, its ms list, ray steps, fetch-only steps."""
     cmd = [os.path.join(build, "app/bench/focusdvr-bench"), "--backends", "cpu", "--methods", "full-focus",
@@ -255,8 +285,8 @@ def main():
     ap.add_argument("--data", default=os.path.join(ROOT, "../shared/data"))
     ap.add_argument("--build", default=os.path.join(ROOT, "build"), help="focusdvr build folder")
     ap.add_argument("--threads", type=int, default=2)
-    ap.add_argument("--rounds", type=int, default=3, help="interleaved rounds (VTK, focusdvr) per scan")
-    ap.add_argument("--repeats", type=int, default=5, help="timed frames per tool per round")
+    ap.add_argument("--rounds", type=int, default=6, help="interleaved rounds (VTK, focusdvr) per scan")
+    ap.add_argument("--repeats", type=int, default=3, help="timed frames per tool per round")
     ap.add_argument("--size", type=int, default=512)
     ap.add_argument("--step", type=float, default=0.5, help="sample distance in mm for both")
     ap.add_argument("--scenes", default=",".join(SCENES))
@@ -296,36 +326,56 @@ def main():
         }
         log(f"{name}: sample check {check}")
         vs.time_frames(2)  # warm-up
-        scenes[name] = (vs, check)
+        baseline = our_cpu_baseline(build, scene_file, volume, a.size, a.step, tmp)
+        scenes[name] = (vs, check, scene_file, volume, baseline)
         result["scenes"][name] = {"check": check, "rounds": []}
 
     for rnd in range(a.rounds):
-        for name, (vs, _) in scenes.items():
-            wall, cast = vs.time_frames(a.repeats)
+        for name, (vs, _, scene_file, volume, baseline) in scenes.items():
+            wall, cast, cpu = vs.time_frames(a.repeats)
             ours, steps, fetch_steps, device = bench_once(build, data, name, a.size, a.step, a.repeats,
                                                           os.path.join(tmp, f"bench-{name}-{rnd}"))
-            r = {"vtk_wall_ms": wall, "vtk_cast_ms": cast, "focusdvr_ms": ours, "focusdvr_steps": steps,
+            ours_cpu = our_cpu_per_frame(build, scene_file, volume, a.size, a.step, a.repeats, baseline, tmp)
+            r = {"vtk_wall_ms": wall, "vtk_cast_ms": cast, "vtk_cpu_ms": cpu, "focusdvr_ms": ours,
+                 "focusdvr_cpu_ms_per_frame": ours_cpu, "focusdvr_steps": steps,
                  "focusdvr_fetch_only_steps": fetch_steps, "focusdvr_device": device,
-                 "ratio_focusdvr_over_vtk_wall": statistics.median(ours) / statistics.median(wall)}
-            log(f"round {rnd} {name}: VTK {statistics.median(wall):.1f} ms (cast {statistics.median(cast):.1f}), "
-                f"focusdvr {statistics.median(ours):.1f} ms, ratio {r['ratio_focusdvr_over_vtk_wall']:.2f}")
+                 "ratio_focusdvr_over_vtk_wall": statistics.median(ours) / statistics.median(wall),
+                 "ratio_focusdvr_over_vtk_cpu": ours_cpu / statistics.median(cpu)}
+            log(f"round {rnd} {name}: VTK {statistics.median(wall):.1f} ms (cast {statistics.median(cast):.1f}, "
+                f"CPU {statistics.median(cpu):.1f}), focusdvr {statistics.median(ours):.1f} ms (CPU {ours_cpu:.1f}), "
+                f"wall ratio {r['ratio_focusdvr_over_vtk_wall']:.2f}, CPU ratio {r['ratio_focusdvr_over_vtk_cpu']:.2f}")
             result["scenes"][name]["rounds"].append(r)
     result["loadavg_after"] = open("/proc/loadavg").read().strip()
 
     print(f"VTK {result['vtk']} vtkFixedPointVolumeRayCastMapper vs focusdvr CPU full focus, {a.threads} threads, "
           f"{a.size}x{a.size}, sample distance {a.step} mm, {a.rounds} interleaved rounds x {a.repeats} frames")
     print(f"load average before: {result['loadavg_before']}; after: {result['loadavg_after']}\n")
-    print("| scan | VTK ms (median, all rounds) | VTK ray cast ms | focusdvr ms | focusdvr / VTK per round |")
-    print("|---|---:|---:|---:|---|")
+    print("Wall ms per frame (each tool's median over all rounds, and its best frame), the per-round ratio of "
+          "medians, and CPU ms per frame (user + system, both threads):\n")
+    print("| scan | VTK ms median / best | VTK ray cast ms | focusdvr ms median / best | focusdvr / VTK: rounds "
+          "(median) | best / best | VTK CPU ms | focusdvr CPU ms | CPU ratio: rounds (median) |")
+    print("|---|---:|---:|---:|---|---:|---:|---:|---|")
     for name, s in result["scenes"].items():
-        wall = [x for r in s["rounds"] for x in r["vtk_wall_ms"]]
-        cast = [x for r in s["rounds"] for x in r["vtk_cast_ms"]]
-        ours = [x for r in s["rounds"] for x in r["focusdvr_ms"]]
-        ratios = ", ".join(f"{r['ratio_focusdvr_over_vtk_wall']:.2f}" for r in s["rounds"])
-        s["summary"] = {"vtk_wall_ms_median": statistics.median(wall), "vtk_cast_ms_median": statistics.median(cast),
-                        "focusdvr_ms_median": statistics.median(ours)}
-        print(f"| {name} | {statistics.median(wall):.1f} | {statistics.median(cast):.1f} | "
-              f"{statistics.median(ours):.1f} | {ratios} |")
+        rs = s["rounds"]
+        wall = [x for r in rs for x in r["vtk_wall_ms"]]
+        cast = [x for r in rs for x in r["vtk_cast_ms"]]
+        cpu = [x for r in rs for x in r["vtk_cpu_ms"]]
+        ours = [x for r in rs for x in r["focusdvr_ms"]]
+        ours_cpu = [r["focusdvr_cpu_ms_per_frame"] for r in rs]
+        wr = [r["ratio_focusdvr_over_vtk_wall"] for r in rs]
+        cr = [r["ratio_focusdvr_over_vtk_cpu"] for r in rs]
+        s["summary"] = {"vtk_wall_ms_median": statistics.median(wall), "vtk_wall_ms_min": min(wall),
+                        "vtk_cast_ms_median": statistics.median(cast), "vtk_cpu_ms_median": statistics.median(cpu),
+                        "focusdvr_ms_median": statistics.median(ours), "focusdvr_ms_min": min(ours),
+                        "focusdvr_cpu_ms_median": statistics.median(ours_cpu),
+                        "wall_ratio_median_of_rounds": statistics.median(wr), "wall_ratio_best": min(ours) / min(wall),
+                        "cpu_ratio_median_of_rounds": statistics.median(cr)}
+        m = s["summary"]
+        print(f"| {name} | {m['vtk_wall_ms_median']:.1f} / {m['vtk_wall_ms_min']:.1f} | {m['vtk_cast_ms_median']:.1f} | "
+              f"{m['focusdvr_ms_median']:.1f} / {m['focusdvr_ms_min']:.1f} | "
+              f"{', '.join(f'{x:.2f}' for x in wr)} ({m['wall_ratio_median_of_rounds']:.2f}) | "
+              f"{m['wall_ratio_best']:.2f} | {m['vtk_cpu_ms_median']:.1f} | {m['focusdvr_cpu_ms_median']:.1f} | "
+              f"{', '.join(f'{x:.2f}' for x in cr)} ({m['cpu_ratio_median_of_rounds']:.2f}) |")
     print("\nSample counts per frame (plain march: no skipping, no early termination):\n")
     print("| scan | VTK, read back | expected for VTK's box | VTK / expected | per-pixel median / p95 rel. diff | "
           "coverage IoU | focusdvr fetch-only steps | focusdvr steps (skipping, early termination) |")
