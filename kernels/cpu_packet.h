@@ -37,10 +37,9 @@ constexpr int kDirectTableShift = 4;
 constexpr int kDirectTableSize = 65536 >> kDirectTableShift;
 
 struct DirectTable {
-  std::vector<float> alpha, sigma;  // opacity of a full step, extinction per mm
-  // Colour as unsigned normalized r (11 bits) | g (11 bits) << 11 | b (10 bits) << 22: one gather instead of
-  // three (error <= 1/4094 in r and g, 1/2046 in b).
-  std::vector<uint32_t> rgb;
+  // Opacity of a full step, colour, extinction per mm. Colours stay float: packing them into one 32-bit word
+  // (tried: 11/11/10 bits) saved a gather but broke the exact colours tests/stability asserts.
+  std::vector<float> alpha, r, g, b, sigma;
   float step_mm = -1.f;
   void build(const TransferTableView& tf, const Volume16& vol, float step_mm);
 };

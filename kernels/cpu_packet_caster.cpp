@@ -6,9 +6,8 @@
 // index, segment lengths clipped to its interval, its own brick lookups and jumps, its own early termination;
 // the packet ends when every lane has. What differs is how a sample is fetched and classified:
 // - trilinear from the 16-bit copy: one 32-bit gather returns both x-neighbours of a cell corner, so a sample is
-//   4 gathers; when no lane has moved to another cell since its last fetch, the 8 corners are reused;
-// - the transfer table is indexed by the sample's code directly (DirectTable): 2 gathers (opacity, packed
-//   colour), no interpolation;
+//   4 gathers; a lane still in the cell of its last fetch reuses its corners (masked gathers skip it);
+// - the transfer table is indexed by the sample's code directly (DirectTable): 4 gathers, no interpolation;
 // - the clipped first and last segment of a ray take 1 - exp(-sigma ds) like the reference.
 // Targets: AVX-512 (AVX3), AVX2 and the 128-bit baseline; SSSE3/SSE4 would only lengthen the build.
 #ifndef HWY_DISABLED_TARGETS
@@ -99,6 +98,21 @@ HWY_INLINE V AxisBrick(D d, V x, int bricks, V& outside) {
   return c;
 }
 
+// 32-bit loads at byte offsets for the lanes in m; the other lanes keep `old`. AVX-512 and AVX2 have masked
+// gathers that load nothing for masked-off lanes (Highway 1.0 has no such op); elsewhere a full gather and a blend.
+template <class M, class VI>
+HWY_INLINE VI MaskedGatherOffset(M m, VI old, const int32_t* base, VI off) {
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+  return VI{_mm512_mask_i32gather_epi32(old.raw, m.raw, off.raw, base, 1)};
+#elif HWY_TARGET == HWY_AVX2
+  const hn::DFromV<VI> di;
+  return VI{_mm256_mask_i32gather_epi32(old.raw, base, off.raw, hn::VecFromMask(di, m).raw, 1)};
+#else
+  const hn::DFromV<VI> di;
+  return hn::IfThenElse(m, hn::GatherOffset(di, base, off), old);
+#endif
+}
+
 static uint64_t TracePacket(const PacketFrame& f, const LaneRays& L) {
   const hn::ScalableTag<float> d;
   const hn::RebindToSigned<decltype(d)> di;
@@ -127,10 +141,10 @@ static uint64_t TracePacket(const PacketFrame& f, const LaneRays& L) {
   const int32_t* const codes = reinterpret_cast<const int32_t*>(vol.codes.data());
   const float* const tab_alpha = tab.alpha.data();
   const float* const tab_sigma = tab.sigma.data();
-  const int32_t* const tab_rgb = reinterpret_cast<const int32_t*>(tab.rgb.data());
+  const float* const tab_r = tab.r.data();
+  const float* const tab_g = tab.g.data();
+  const float* const tab_b = tab.b.data();
   const int32_t* const bricks = f.brick_distance;
-  const VI mask11 = hn::Set(di, 2047);
-  const VF unorm11 = hn::Set(d, 1.f / 2047.f), unorm10 = hn::Set(d, 1.f / 1023.f);
   const bool skipping = f.skip.distance != nullptr;
   const int nbx = f.skip.bricks.x, nby = f.skip.bricks.y, nbz = f.skip.bricks.z;
 
@@ -138,7 +152,7 @@ static uint64_t TracePacket(const PacketFrame& f, const LaneRays& L) {
   VF ar = zero, ag = zero, ab = zero, aa = zero;
   auto alive = hn::Gt(tend, zero);  // lanes with a ray that reaches something to sample
   VI prev_base = hn::Set(di, -1);
-  VF c00a = zero, c00b = zero, c10a = zero, c10b = zero, c01a = zero, c01b = zero, c11a = zero, c11b = zero;
+  VI g00 = hn::Zero(di), g10 = g00, g01 = g00, g11 = g00;  // per lane: the two x-neighbours of 4 cell corners
   uint64_t steps = 0;
   alignas(64) float sig_l[kMaxLanes], ds_l[kMaxLanes], a_l[kMaxLanes];
 
@@ -184,28 +198,27 @@ static uint64_t TracePacket(const PacketFrame& f, const LaneRays& L) {
                fz = hn::Sub(zc, hn::ConvertTo(d, k0));
       const auto valid_i = hn::RebindMask(di, valid);
       const VI base = hn::IfThenElseZero(valid_i, hn::Add(hn::Add(i0, hn::Mul(j0, row)), hn::Mul(k0, slice)));
-      // Cell reuse: fetch the corners only when some lane has moved to another cell.
-      if (!hn::AllFalse(di, hn::And(valid_i, hn::Ne(base, prev_base)))) {
+      // Cell reuse along each ray: a lane fetches its cell's corners only when it has moved to another cell
+      // since its last fetch; the other lanes keep theirs (a masked gather loads nothing for them).
+      const auto changed = hn::And(valid_i, hn::Ne(base, prev_base));
+      if (!hn::AllFalse(di, changed)) {
         const VI off = hn::Add(base, base);  // byte offsets of 16-bit codes
-        const VI g00 = hn::GatherOffset(di, codes, off), g10 = hn::GatherOffset(di, codes, hn::Add(off, row2)),
-                 g01 = hn::GatherOffset(di, codes, hn::Add(off, slice2)),
-                 g11 = hn::GatherOffset(di, codes, hn::Add(off, hn::Add(slice2, row2)));
-        auto lo = [&](VI g) { return hn::ConvertTo(d, hn::And(g, lo16)); };
-        auto hi = [&](VI g) { return hn::ConvertTo(d, hn::BitCast(di, hn::ShiftRight<16>(hn::BitCast(du, g)))); };
-        c00a = lo(g00), c00b = hi(g00), c10a = lo(g10), c10b = hi(g10);
-        c01a = lo(g01), c01b = hi(g01), c11a = lo(g11), c11b = hi(g11);
-        prev_base = base;
+        g00 = MaskedGatherOffset(changed, g00, codes, off);
+        g10 = MaskedGatherOffset(changed, g10, codes, hn::Add(off, row2));
+        g01 = MaskedGatherOffset(changed, g01, codes, hn::Add(off, slice2));
+        g11 = MaskedGatherOffset(changed, g11, codes, hn::Add(off, hn::Add(slice2, row2)));
+        prev_base = hn::IfThenElse(changed, base, prev_base);
       }
+      auto lo = [&](VI g) { return hn::ConvertTo(d, hn::And(g, lo16)); };
+      auto hi = [&](VI g) { return hn::ConvertTo(d, hn::BitCast(di, hn::ShiftRight<16>(hn::BitCast(du, g)))); };
       auto lerp = [&](VF a, VF b, VF w) { return hn::Add(a, hn::Mul(hn::Sub(b, a), w)); };
-      const VF c00 = lerp(c00a, c00b, fx), c10 = lerp(c10a, c10b, fx), c01 = lerp(c01a, c01b, fx),
-               c11 = lerp(c11a, c11b, fx);
+      const VF c00 = lerp(lo(g00), hi(g00), fx), c10 = lerp(lo(g10), hi(g10), fx), c01 = lerp(lo(g01), hi(g01), fx),
+               c11 = lerp(lo(g11), hi(g11), fx);
       const VF code = lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
       const VI bin = hn::IfThenElseZero(valid_i, hn::Min(hn::ConvertTo(di, hn::Mul(code, code_to_bin)), last_bin));
       VF a = hn::GatherIndex(d, tab_alpha, bin);
-      const VI rgb = hn::GatherIndex(di, tab_rgb, bin);
-      const VF r = hn::Mul(hn::ConvertTo(d, hn::And(rgb, mask11)), unorm11);
-      const VF g = hn::Mul(hn::ConvertTo(d, hn::And(hn::ShiftRight<11>(rgb), mask11)), unorm11);
-      const VF b = hn::Mul(hn::ConvertTo(d, hn::BitCast(di, hn::ShiftRight<22>(hn::BitCast(du, rgb)))), unorm10);
+      const VF r = hn::GatherIndex(d, tab_r, bin), g = hn::GatherIndex(d, tab_g, bin),
+               b = hn::GatherIndex(d, tab_b, bin);
       // The clipped first and last segments: opacity from the extinction and their own length.
       const auto clipped = hn::And(valid, hn::Ne(ds, step));
       if (!hn::AllFalse(d, clipped)) {

@@ -54,9 +54,10 @@ static bool reaches_zero(const TransferTableView& tf, float a, float b) {
 
 void DirectTable::build(const TransferTableView& tf, const Volume16& vol, float step) {
   alpha.resize(kDirectTableSize);
-  rgb.resize(kDirectTableSize);
+  r.resize(kDirectTableSize);
+  g.resize(kDirectTableSize);
+  b.resize(kDirectTableSize);
   sigma.resize(kDirectTableSize);
-  auto unorm = [](float c, float top) { return uint32_t(std::lround(clampf(c, 0.f, 1.f) * top)); };
   step_mm = step;
   const float bin_codes = float(1 << kDirectTableShift);
   for (int m = 0; m < kDirectTableSize; ++m) {
@@ -65,7 +66,9 @@ void DirectTable::build(const TransferTableView& tf, const Volume16& vol, float 
     // The reference classification at the bin's centre; tf.alpha_nominal is the frame's full-step opacity.
     const Sample s = classify(tf, v, tf.nominal_ds);
     alpha[m] = s.a;
-    rgb[m] = unorm(s.c.x, 2047.f) | unorm(s.c.y, 2047.f) << 11 | unorm(s.c.z, 1023.f) << 22;
+    r[m] = s.c.x;
+    g[m] = s.c.y;
+    b[m] = s.c.z;
     // Extinction for the clipped first and last segments, interpolated exactly as classify does.
     float f = clampf((v - tf.v0) * tf.inv_dv, 0.f, float(tf.size - 1));
     int i = std::min(int(f), tf.size - 2);

@@ -21,7 +21,7 @@ namespace fdvr {
 namespace {
 
 constexpr double kMaxDiff = 0.01;   // one image channel, any pixel (measured: at most 0.006)
-constexpr double kMaxRmse = 0.0005;  // over RGB (measured: at most 0.00022)
+constexpr double kMaxRmse = 0.0005;  // over RGB (measured: at most 0.00014)
 constexpr double kStepSlack = 0.002;
 
 double max_abs_diff(const Image& a, const Image& b) {

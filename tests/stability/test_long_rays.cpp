@@ -65,12 +65,10 @@ TEST(LongRays, SamplePositionsFollowIndexTimesStep) {
   }
   // (No step-count check here: empty-space skipping may jump over the transparent part.)
   // The CPU's default full focus is the packet caster, whose direct table returns a bin's colour (bins of
-  // 1000 / 4096 in value, 2.4e-4 in red) stored with 11 bits (half a step: 2.4e-4), and keeps a bin that touches a
-  // transparent value transparent, so the opacity step may start one bin late: 1.5 bins + half a colour step,
-  // still 1.6x finer than the ~1e-3 a drifting running sum would miss by. The per-pixel reference caster
-  // interpolates the table in float: 2e-5.
-  EXPECT_NEAR(r.image.pixels[0].x, first / 1000.0, 1.5 / 4096.0 + 0.5 / 2047.0 + 2e-5)
-      << "first opaque sample at index " << first;
+  // 1000 / 4096 in value, 2.4e-4 in red) and keeps a bin that touches a transparent value transparent, so the
+  // opacity step may start one bin late: 1.5 bins, still 2.5x finer than the ~1e-3 a drifting running sum would
+  // miss by. The per-pixel reference caster interpolates the table: 2e-5.
+  EXPECT_NEAR(r.image.pixels[0].x, first / 1000.0, 1.5 / 4096.0 + 2e-5) << "first opaque sample at index " << first;
   p.cpu_reference_path = true;
   Rendered ref = render_cpu(v, t, p);
   EXPECT_NEAR(ref.image.pixels[0].x, first / 1000.0, 2e-5) << "reference caster: first opaque sample at " << first;
