@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "kernels/cpu_packet.h"
+#include "platform/error.h"
 #include "render_helpers.h"
 
 #if defined(FOCUSDVR_HAVE_HWY)
@@ -96,6 +97,7 @@ TEST(CpuPacketCaster, EveryCompiledTargetMatchesTheReference) {
   for (int64_t t : targets) {
     hwy::SetSupportedTargetsForTest(t);
     SCOPED_TRACE(hwy::TargetName(t));
+    std::fprintf(stderr, "target %s\n", hwy::TargetName(t));
     EXPECT_EQ(packet_caster_target(), std::string(hwy::TargetName(t)));
     compare_scene("phantom", test::kSmallAngio, {"effects.dof=\"off\""});
     compare_scene("phantom, odd size, no skipping", test::kSmallAngio,
@@ -116,6 +118,25 @@ TEST(CpuPacketCaster, EmptySpaceSkippingNeverChangesItsImage) {
     EXPECT_TRUE(test::bit_identical(on.image, off.image)) << o.back();
     EXPECT_LT(on.stats.steps, off.stats.steps * 3 / 4);
   }
+}
+
+// The scene key that selects the caster: the reference renders the reference path's image, a typo is an error
+// naming the key.
+TEST(CpuPacketCaster, SceneKeySelectsTheCaster) {
+  Scene s = parse_scene_text(std::string(test::kSmallAngio) + "", "t");
+  EXPECT_EQ(s.quality.cpu_caster, "simd");
+  try {
+    parse_scene_text(apply_overrides(test::kSmallAngio, {"quality.cpu_caster=\"fast\""}), "t");
+    ADD_FAILURE() << "an unknown caster must be refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("quality.cpu_caster"), std::string::npos) << e.what();
+  }
+  const std::vector<std::string> o = {"effects.dof=\"off\"", "quality.cpu_caster=\"reference\""};
+  test::Rendered a = test::render_scene(test::kSmallAngio, o), b = test::render_scene(test::kSmallAngio, o);
+  EXPECT_TRUE(test::bit_identical(a.image, b.image));
+  EXPECT_TRUE(a.params.cpu_reference_path);
+  EXPECT_FALSE(test::bit_identical(a.image, test::render_scene(test::kSmallAngio, {"effects.dof=\"off\""}).image))
+      << "the key must change the caster (the packet caster's 16-bit quantization shows in the last bits)";
 }
 
 // The scans the CPU-vs-VTK comparison uses, with the bench's transfer functions, at 0.5 mm.
