@@ -1,5 +1,5 @@
 // The packet caster (cpu_packet.h): one ray per SIMD lane, compiled by Highway for several targets (AVX-512,
-// AVX2, a 128-bit baseline) and dispatched at run time. A packet is a small block of neighbouring pixels
+// AVX2, SSE4, scalar) and dispatched at run time. A packet is a small block of neighbouring pixels
 // (4 x 4 on AVX-512, 4 x 2 on AVX2), so its lanes walk through nearby cells and bricks.
 //
 // Each lane follows the reference caster (raycast.h cast_ray, full focus) step for step: its own jitter and step
@@ -9,9 +9,10 @@
 //   4 gathers; a lane still in the cell of its last fetch reuses its corners (masked gathers skip it);
 // - the transfer table is indexed by the sample's code directly (DirectTable): 4 gathers, no interpolation;
 // - the clipped first and last segment of a ray take 1 - exp(-sigma ds) like the reference.
-// Targets: AVX-512 (AVX3), AVX2 and the 128-bit baseline; SSSE3/SSE4 would only lengthen the build.
+// x86 targets: AVX-512 (AVX3), AVX2, SSE4 and the scalar baseline (SSSE3 would only lengthen the build); on
+// Arm, Highway's own set (NEON).
 #ifndef HWY_DISABLED_TARGETS
-#define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_SSE4)
+#define HWY_DISABLED_TARGETS HWY_SSSE3
 #endif
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "kernels/cpu_packet_caster.cpp"
