@@ -7,7 +7,8 @@ add_library(focusdvr_kernels_common STATIC
   transfer_function.cpp
   sampling_tables.cpp
   variant.cpp
-  empty_space.cpp)
+  empty_space.cpp
+  focal_plane.cpp)
 target_include_directories(focusdvr_kernels_common PUBLIC ${CMAKE_SOURCE_DIR})
 # The empty-space bricks are built in parallel (empty_space.cpp).
 target_link_libraries(focusdvr_kernels_common PRIVATE OpenMP::OpenMP_CXX)

@@ -12,6 +12,10 @@ struct LensParams {
   float blur_scale = 1.f;      // the thesis's "blur power"
   float pixel_pitch = 0.f;     // 2 tan(fov/2) / W: image-plane pixel size at unit depth
   int n_max = 30;              // largest kernel size
+  // Tilted plane of focus (focal_plane.h; kernels/DESIGN.md). 0, 0, 1 is the plane parallel to the image.
+  float tilt_slope_x = 0.f;    // tan(tilt_x): the plane's depth grows by this per unit of image height
+  float tilt_slope_y = 0.f;    // tan(tilt_y): the plane's depth grows by this per unit of image width
+  float band_scale = 1.f;      // sqrt(1 + sx^2 + sy^2): the in-focus slab's half width h, in depth, is h * this
 };
 
 // Circle of confusion in image pixels for a sample at camera depth Lp (mm along the view axis):

@@ -29,4 +29,18 @@ inline float first_hit_depth(const RenderParams& p, const CpuSampler& vol, const
   return -1.f;
 }
 
+// The patient-space point under pixel position (px, py) at the first significant opacity (see first_hit_depth):
+// what "focus along" picks. Returns false when the ray stays transparent.
+inline bool first_hit_point(const RenderParams& p, const CpuSampler& vol, const TransferTableView& tf, float px,
+                            float py, Vec3* out, float threshold = 0.3f) {
+  const float depth = first_hit_depth(p, vol, tf, px, py, threshold);
+  if (!(depth > 0.f)) return false;
+  const Camera& c = p.camera;
+  const int ix = int(px), iy = int(py);  // the ray first_hit_depth followed
+  const Vec3 d = c.forward + c.right * ((float(ix) + 0.5f - 0.5f * float(c.width)) * c.pixel_pitch) +
+                 c.up * ((0.5f * float(c.height) - float(iy) - 0.5f) * c.pixel_pitch);
+  *out = c.position + d * depth;  // d has unit depth: depth along the view axis scales it exactly
+  return true;
+}
+
 }  // namespace fdvr

@@ -7,6 +7,7 @@
 #include "common.h"
 #include "empty_space.h"
 #include "fbcc.h"
+#include "focal_plane.h"
 #include "lens.h"
 #include "permutation.h"
 #include "render_params.h"
@@ -157,6 +158,7 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
                       const SamplingTables& tabs, const SkipGridView& skip, int px, int py, RayCounters& cnt) {
   constexpr bool kBlur = K != KernelSampling::None;
   Ray ray = setup_ray(p, px, py, kBlur && Dof);
+  const float focus_k = focus_depth_scale(p.lens, p.camera, px, py);  // this ray's tilted focus (focal_plane.h)
   Vec4 acc{0.f, 0.f, 0.f, 0.f};
   uint32_t pixel = uint32_t(py) * uint32_t(p.camera.width) + uint32_t(px);
   if (ray.t1 > ray.t0) {
@@ -209,7 +211,7 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
       // DoF alone knows the blur level from the depth before fetching anything.
       constexpr bool kDepthOnly = kBlur && Dof && !Tfbb;
       int n_depth = 1;
-      if constexpr (kBlur && Dof) n_depth = dof_blur_level(p.lens, t * ray.cos_theta);
+      if constexpr (kBlur && Dof) n_depth = dof_blur_level(p.lens, t * ray.cos_theta, focus_k);
       // The centre's own segment: clipped to the unwidened interval on DoF rays (see in_t0 above).
       float ca = ta, cb = tb;
       if constexpr (kBlur && Dof) {
@@ -232,7 +234,7 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
           if constexpr (kBlur && Dof) {
             const float pixel = maxf(length(kr), length(ku));
             const float l0 = t * ray.cos_theta, l1 = t_exit * ray.cos_theta;
-            const int n1 = dof_blur_level(p.lens, l1);
+            const int n1 = dof_blur_level(p.lens, l1, focus_k);
             const float r0 = n_depth > 1 ? (0.70710678f * float(n_depth - 1) + 1.f) * pixel * l0 : 0.f;
             const float r1 = n1 > 1 ? (0.70710678f * float(n1 - 1) + 1.f) * pixel * l1 : 0.f;
             reach_bricks = int(ceilf(maxf(r0, r1) * (1.f / kBrickSize)));

@@ -95,6 +95,8 @@ std::string scene_to_toml(const Scene& s, const std::string& relative_to_dir) {
   lens.insert("half_range_mm", tidy(s.lens.half_range_mm));
   lens.insert("blur_scale", tidy(s.lens.blur_scale));
   lens.insert("n_max", s.lens.n_max);
+  if (s.lens.tilt_x_deg != 0.f) lens.insert("tilt_x_deg", tidy(s.lens.tilt_x_deg));
+  if (s.lens.tilt_y_deg != 0.f) lens.insert("tilt_y_deg", tidy(s.lens.tilt_y_deg));
   root.insert("lens", lens);
 
   toml::table effects;

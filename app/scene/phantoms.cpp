@@ -118,18 +118,53 @@ Volume angiography(int n) {
   return v;
 }
 
+// One straight contrast-filled vessel running obliquely through soft tissue, from anterior (near a camera in
+// front), the patient's right and low (kObliqueVesselA) to posterior, left and high (kObliqueVesselB), with
+// calcified rings along it so sharpness can be measured along its length: a tilted plane of focus can follow it.
+const Vec3 kObliqueVesselA{-70.f, -60.f, -20.f}, kObliqueVesselB{70.f, 60.f, 20.f};
+constexpr float kObliqueLumenMm = 4.f, kRingPeriodMm = 9.f, kRingWidthMm = 2.5f;
+
+Volume oblique_vessel(int n) {
+  Volume v = grid(n, n, n, "oblique-vessel", "HU");
+  const float sp = v.spacing().x;
+  const Vec3 ab = kObliqueVesselB - kObliqueVesselA;
+  const float len = length(ab);
+  const Vec3 dir = ab / len;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        Vec3 x = v.index_to_patient.point({float(i), float(j), float(k)});
+        float body = std::sqrt((x.x / 95.f) * (x.x / 95.f) + (x.y / 90.f) * (x.y / 90.f));
+        float val = lerpf(kAir, kSoftTissue, coverage((body - 1.f) * 90.f, sp));
+        const float s = std::clamp(dot(x - kObliqueVesselA, dir), 0.f, len);
+        const float r = length(x - (kObliqueVesselA + dir * s));
+        val = lerpf(val, kVesselWall, coverage(r - kObliqueLumenMm - kWallMm, sp));
+        val = lerpf(val, kContrast, coverage(r - kObliqueLumenMm, sp));
+        // Rings of calcification in the wall every kRingPeriodMm: distance to the nearest ring's mid-plane.
+        const float phase = std::fmod(s, kRingPeriodMm) - 0.5f * kRingPeriodMm;
+        const float ring = std::max(std::fabs(phase) - 0.5f * kRingWidthMm, std::fabs(r - kObliqueLumenMm - 0.5f * kWallMm) - kWallMm);
+        val = lerpf(val, kCorticalBone, coverage(ring, sp));
+        v.voxels[v.index(i, j, k)] = val;
+      }
+  return v;
+}
+
 }  // namespace
 
-std::vector<std::string> phantom_names() { return {"ct-angiography", "slab", "cube", "sphere"}; }
+std::vector<std::string> phantom_names() { return {"ct-angiography", "slab", "cube", "sphere", "oblique-vessel"}; }
 
 std::vector<Landmark> phantom_landmarks(const std::string& name) {
   if (name == "ct-angiography") return {{"stenosis", kStenosis, 4.f}, {"thrombus", kThrombusCentre, kThrombusRadius}};
+  if (name == "oblique-vessel")
+    return {{"vessel-start", kObliqueVesselA, kObliqueLumenMm}, {"vessel-end", kObliqueVesselB, kObliqueLumenMm}};
   return {};
 }
 
 Volume make_phantom(const std::string& name, int n) {
   if (n < 1 || n > 2048) throw InputError("phantom " + name + ": size " + std::to_string(n) + " is outside [1, 2048]");
   if (name == "ct-angiography") return angiography(n);
+  if (name == "oblique-vessel") return oblique_vessel(n);
   if (name == "slab") {
     Volume v = grid(n, n, std::max(1, n / 8), name, "raw");
     std::fill(v.voxels.begin(), v.voxels.end(), 1.f);

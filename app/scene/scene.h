@@ -51,6 +51,8 @@ struct LensSpec {
   float half_range_mm = 0.f;
   float blur_scale = 1.f;
   int n_max = 30;
+  float tilt_x_deg = 0.f;                // plane of focus tilted about the image's horizontal axis (focal_plane.h)
+  float tilt_y_deg = 0.f;                // ... and about its vertical axis; each within +-kMaxTiltDeg
 };
 
 enum class EdgeColor { Neutral, Dark, Light };

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "kernels/focal_plane.h"
 #include "phantoms.h"
 #include "platform/error.h"
 #include "platform/io/volume_io.h"
@@ -110,6 +111,7 @@ RenderParams build_render_params(const Scene& s, const Volume& v) {
   p.lens.blur_scale = ls.blur_scale;
   p.lens.n_max = ls.n_max;
   p.lens.pixel_pitch = p.camera.pixel_pitch;
+  set_focal_plane_tilt(p.lens, ls.tilt_x_deg, ls.tilt_y_deg);
   const float f = focal_length_mm(ls, p.lens.focus_mm);
   if (!(p.lens.focus_mm > f))
     throw InputError(s.origin + ": lens.focus_mm = " + num(p.lens.focus_mm) + " does not exceed the focal length " +
@@ -158,7 +160,20 @@ RenderParams build_render_params(const Scene& s, const Volume& v) {
     return reach_px * p.camera.pixel_pitch * std::max(far_depth, 1.f) / min_spacing;
   };
   const bool dof_active = p.dof && p.lens.aperture_mm > 0.f;
-  const int n_dof = dof_active ? std::max(dof_blur_level(p.lens, near_depth), dof_blur_level(p.lens, far_depth)) : 1;
+  int n_dof = dof_active ? std::max(dof_blur_level(p.lens, near_depth), dof_blur_level(p.lens, far_depth)) : 1;
+  if (dof_active && lens_is_tilted(p.lens)) {
+    // Tilted plane of focus: the CoC is |affine| / depth over the volume (focal_plane.h), whose largest value on
+    // a box is at a corner, each seen along its own ray (its own depth scale k).
+    n_dof = 1;
+    for (const Vec3& c : corners) {
+      const Vec3 d = c - p.camera.position;
+      const float z = dot(d, p.camera.forward);
+      const float k = z > 0.f ? 1.f - dot(d, p.camera.right) / z * p.lens.tilt_slope_y -
+                                    dot(d, p.camera.up) / z * p.lens.tilt_slope_x
+                              : 1.f;
+      n_dof = std::max(n_dof, dof_blur_level(p.lens, z, k));
+    }
+  }
   const int n_tfbb = p.tfbb ? p.tfbb_max_blur : 1;
   p.dof_max_blur = n_dof;
   if (dof_active) {

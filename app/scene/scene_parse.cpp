@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "kernels/focal_plane.h"
 #include "scene.h"
 #include "toml_reader.h"
 
@@ -135,6 +136,8 @@ void parse_lens(TomlReader r, LensSpec& l) {
   l.half_range_mm = float(r.number("half_range_mm", l.half_range_mm, 0.0, 1e7));
   l.blur_scale = float(r.number("blur_scale", l.blur_scale, 0.0, 100.0));
   l.n_max = r.integer("n_max", l.n_max, 1, kMaxKernel);
+  l.tilt_x_deg = float(r.number("tilt_x_deg", l.tilt_x_deg, -kMaxTiltDeg, kMaxTiltDeg));
+  l.tilt_y_deg = float(r.number("tilt_y_deg", l.tilt_y_deg, -kMaxTiltDeg, kMaxTiltDeg));
   r.finish();
 }
 

@@ -82,6 +82,14 @@ TEST(Convergence, PhantomStochasticFramesApproachTheFullKernel) {
   check_convergence("phantom", test::kSmallAngio, {"lens.aperture_mm=80", "quality.width=48", "quality.height=48"});
 }
 
+// The tilted plane of focus changes only the blur level per step: the full kernel is still the ground truth,
+// and the stochastic frames approach it like those of the untilted lens.
+TEST(Convergence, PhantomTiltedLensStochasticFramesApproachTheFullKernel) {
+  check_convergence("phantom-tilted", test::kSmallAngio,
+                    {"lens.aperture_mm=80", "quality.width=48", "quality.height=48", "lens.tilt_x_deg=35",
+                     "lens.tilt_y_deg=-25"});
+}
+
 TEST(Convergence, AvmScanStochasticFramesApproachTheFullKernel) {
   const std::string path = std::string(FOCUSDVR_SHARED_DATA) + "/nifti/ct-angio-avm.nii.gz";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared scan not found: " << path;
