@@ -10,6 +10,8 @@
 
 #include "app/scene/scene.h"
 #include "app/scene/scene_build.h"
+#include "kernels/focal_plane.h"
+#include "kernels/pick.h"
 #include "kernels/renderer.h"
 #include "platform/error.h"
 #include "platform/tool_main.h"
@@ -24,6 +26,7 @@ int run(int argc, char** argv) {
   std::vector<std::string> export_args, overrides;
   bool json = false;
   int frames = 0;
+  std::vector<float> along;
   app.add_option("scene", scene_path, "scene file (TOML); default: the built-in CT-angiography phantom");
   app.add_option("--volume", volume_path, "volume to render instead of the scene's (NIfTI file or DICOM folder)");
   app.add_option("--preset", preset, "transfer-function preset instead of the scene's (ct-angiography, bone, soft-tissue)");
@@ -31,6 +34,8 @@ int run(int argc, char** argv) {
   app.add_option("--set", overrides, "override a scene key: dotted.key=value (repeatable)");
   app.add_option("--backend", backend, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));
   app.add_option("--frames", frames, "progressive frames to average (overrides quality.frames)")->check(CLI::Range(1, 65536));
+  app.add_option("--focus-along", along, "X1 Y1 X2 Y2: tilt the plane of focus through the first opacity under "
+                 "these two pixels (\"focus along\", kernels/DESIGN.md)")->expected(4);
   app.add_flag("--json", json, "print the settings used and the render time as JSON");
   app.add_option("--describe-volume", describe, "print the loaded volume (dims, spacing, geometry, values) as JSON");
   app.add_option("--export-volume", export_args, "PATH OUT.nii[.gz]: write exactly what the renderer samples")->expected(2);
@@ -61,6 +66,23 @@ int run(int argc, char** argv) {
   fdvr::Volume volume = fdvr::load_scene_volume(scene);
   fdvr::RenderParams params = fdvr::build_render_params(scene, volume);
   fdvr::TransferTable table = fdvr::build_transfer_table(scene, volume);
+  if (!along.empty()) {  // the kiosk's "focus along" with two given pixels: the fitted plane replaces the lens's
+    fdvr::CpuSampler sampler{volume.voxels.data(), volume.dims.x, volume.dims.y, volume.dims.z};
+    fdvr::Vec3 a, b;
+    for (int i = 0; i < 2; ++i)
+      if (!fdvr::first_hit_point(params, sampler, table.view(), along[2 * i], along[2 * i + 1], i ? &b : &a))
+        throw fdvr::InputError("--focus-along: nothing opaque under pixel " + std::to_string(along[2 * i]) + ", " +
+                               std::to_string(along[2 * i + 1]));
+    const fdvr::FocalPlaneFit fit = fdvr::fit_focal_plane(params.camera, a, b);
+    if (!(fit.focus_mm > 0.f)) throw fdvr::InputError("--focus-along: " + fit.problem);
+    if (!fit.problem.empty()) spdlog::warn("--focus-along: {}", fit.problem);
+    scene.lens.focus_mm = fit.focus_mm;
+    scene.lens.tilt_x_deg = fit.tilt_x_deg;
+    scene.lens.tilt_y_deg = fit.tilt_y_deg;
+    params = fdvr::build_render_params(scene, volume);
+    spdlog::info("focus along: focus_mm = {:.2f}, tilt_x_deg = {:.2f}, tilt_y_deg = {:.2f}", fit.focus_mm,
+                 fit.tilt_x_deg, fit.tilt_y_deg);
+  }
   auto renderer = fdvr::make_renderer(backend == "cuda" ? fdvr::Backend::Cuda : fdvr::Backend::Cpu);
   renderer->set_volume(volume);
   renderer->set_transfer(table);
@@ -85,7 +107,8 @@ int run(int argc, char** argv) {
     j["step_mm"] = params.step_mm;
     j["frames"] = scene.quality.frames;
     j["lens"] = {{"aperture_mm", params.lens.aperture_mm}, {"focus_mm", params.lens.focus_mm},
-                 {"half_range_mm", params.lens.half_range_mm}, {"n_max", params.lens.n_max}};
+                 {"half_range_mm", params.lens.half_range_mm}, {"n_max", params.lens.n_max},
+                 {"tilt_x_deg", scene.lens.tilt_x_deg}, {"tilt_y_deg", scene.lens.tilt_y_deg}};
     j["effects"] = {{"dof", scene.effects.dof}, {"tfbb", scene.effects.tfbb},
                     {"fbcc", fdvr::fbcc_name(scene.effects.fbcc)}, {"edge", fdvr::edge_name(scene.effects.edge)},
                     {"shading", scene.effects.shading}};

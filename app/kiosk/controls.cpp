@@ -32,6 +32,16 @@ std::vector<ControlSpec> builtin_controls() {
       {"focus.pick", K::Trigger, 0, 0, 0, "", "focus on the first opacity under the centre/pointer", false, false},
       {"focus.sweep", K::Toggle, 0, 1, 0, "", "oscillate the focus through a band", false, false},
       {"focus.lock", K::Toggle, 0, 1, 0, "", "ignore focus changes until unlocked"},
+      // The tilted plane of focus (kernels/focal_plane.h); the limits are kMaxTiltDeg, set again per scene.
+      {"focus.tilt_x", K::Continuous, -70, 70, 0, "degrees", "plane of focus tilted about the image's horizontal axis"},
+      {"focus.tilt_y", K::Continuous, -70, 70, 0, "degrees", "plane of focus tilted about the image's vertical axis"},
+      {"focus.along", K::Trigger, 0, 0, 0, "", "pick a point to follow; the second tilts the plane through both", false,
+       false},
+      // Rocking (motion parallax, rocking.h): the view swings about the focus point from converged frames.
+      {"camera.rock", K::Toggle, 0, 1, 0, "", "rock the view about the focus point", false, false},
+      {"camera.rock_amplitude", K::Continuous, 0.5, 15, 3, "degrees", "rocking amplitude (half the swing)"},
+      {"camera.rock_period", K::Continuous, 0.5, 20, 2, "s", "rocking period"},
+      {"camera.rock_axis", K::Index, 0, 1, 0, "", "rocking axis: vertical (side to side), horizontal (nodding)"},
       {"preset.next", K::Trigger, 0, 0, 0, "", "next TF preset", false, false},
       {"preset.index", K::Index, 0, 0, 0, "", "current TF preset (the scene's own TF is -1)"},
       {"snapshot", K::Trigger, 0, 0, 0, "", "save the rendered image (no HUD)", false, false},
@@ -43,7 +53,10 @@ std::vector<ControlSpec> builtin_controls() {
   };
 }
 
-bool is_focus_control(const std::string& n) { return n == "focus_distance" || n == "focus.pick" || n == "focus.sweep"; }
+bool is_focus_control(const std::string& n) {
+  return n == "focus_distance" || n == "focus.pick" || n == "focus.sweep" || n == "focus.tilt_x" || n == "focus.tilt_y" ||
+         n == "focus.along";
+}
 
 }  // namespace
 
@@ -202,6 +215,8 @@ void ControlRegistry::restore(const std::map<std::string, double>& values) {
 std::string format_value(const ControlSpec& s, double v) {
   static const char* fbcc[] = {"none", "gradient-red-blue", "discrete-red-blue", "discrete-yellow-cyan"};
   static const char* edge[] = {"neutral", "dark", "light"};
+  static const char* rock_axis[] = {"vertical", "horizontal"};
+  if (s.name == "camera.rock_axis" && v >= 0 && v <= 1) return rock_axis[int(v)];
   if (s.name == "fbcc.mode" && v >= 0 && v <= 3) return fbcc[int(v)];
   if (s.name == "edge.color" && v >= 0 && v <= 2) return edge[int(v)];
   if (s.kind == ControlKind::Toggle) return v != 0 ? "on" : "off";

@@ -31,6 +31,10 @@ std::vector<ControlEvent> KeyboardMouse::translate(const UiEvent& e) {
         case 'N': rel("material.blur", 1); break;
         case 'X': rel("fbcc.strength", shift ? 0.25 : -0.25); break;
         case 'Q': rel("camera.roll", shift ? -5 : 5); break;
+        case 'I': rel("focus.tilt_x", 2); break;   // plane of focus: farther at the top
+        case 'K': rel("focus.tilt_x", -2); break;
+        case 'U': rel("focus.tilt_y", 2); break;   // farther at the right
+        case 'J': rel("focus.tilt_y", -2); break;
         default:
           if (repeat) break;  // the rest are one-shot actions: a held key must not fire them again
           switch (e.key) {
@@ -38,6 +42,13 @@ std::vector<ControlEvent> KeyboardMouse::translate(const UiEvent& e) {
             case 'G': trig("edge.color"); break;
             case 'P': pick_at_pointer_ = false; trig("focus.pick"); break;
             case 'S': trig("focus.sweep"); break;
+            case 'O':  // focus along: a point under the pointer (the screen centre before the pointer moved)
+              pick_at_pointer_ = pointer_seen_;
+              pick_x_ = last_x_;
+              pick_y_ = last_y_;
+              trig("focus.along");
+              break;
+            case 'W': trig("camera.rock"); break;
             case 'L': trig("focus.lock"); break;
             case 'T': trig("preset.next"); break;
             case keys::F12: case keys::Enter: trig("snapshot"); break;
@@ -65,6 +76,7 @@ std::vector<ControlEvent> KeyboardMouse::translate(const UiEvent& e) {
       if (e.key < 2) dragging_[e.key] = false;
       break;
     case UiEvent::PointerMove: {
+      pointer_seen_ = true;
       const double dx = e.x - last_x_, dy = e.y - last_y_;
       last_x_ = e.x;
       last_y_ = e.y;

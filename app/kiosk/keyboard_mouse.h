@@ -33,7 +33,7 @@ class KeyboardMouse {
   double pan_per_px_;
   bool dragging_[2] = {false, false};
   double last_x_ = 0, last_y_ = 0, pick_x_ = 0, pick_y_ = 0;
-  bool pick_at_pointer_ = false, quit_ = false;
+  bool pick_at_pointer_ = false, quit_ = false, pointer_seen_ = false;
 };
 
 }  // namespace fdvr

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "app/scene/scene_build.h"
+#include "kernels/focal_plane.h"
 
 namespace fdvr {
 
@@ -53,6 +54,8 @@ void KioskView::configure(ControlRegistry& c) const {
   c.set_range("focus_distance", lo, hi, focus);
   c.set_range("aperture", 0, std::max(100.0, double(l.aperture_mm)), l.aperture_mm);
   c.set_range("focus_half_range", 0, std::max(2.0 * radius_, double(l.half_range_mm)), l.half_range_mm);
+  c.set_range("focus.tilt_x", -kMaxTiltDeg, kMaxTiltDeg, l.tilt_x_deg);
+  c.set_range("focus.tilt_y", -kMaxTiltDeg, kMaxTiltDeg, l.tilt_y_deg);
   c.set_range("camera.yaw", -180, 180, base_.camera.yaw_deg);
   c.set_range("camera.pitch", -89, 89, std::clamp(base_.camera.pitch_deg, -89.f, 89.f));
   c.set_range("camera.roll", -180, 180, base_.camera.roll_deg);
@@ -102,6 +105,8 @@ Scene KioskView::scene_for(const ControlRegistry& c, int width, int height) cons
   s.lens.focus_mm = float(c.value("focus_distance"));
   s.lens.aperture_mm = float(c.value("aperture"));
   s.lens.half_range_mm = float(c.value("focus_half_range"));
+  s.lens.tilt_x_deg = float(c.value("focus.tilt_x"));
+  s.lens.tilt_y_deg = float(c.value("focus.tilt_y"));
   // The kiosk exists to look at depth of field: an aperture > 0 always blurs, even when the scene file had
   // DoF off (the dispatcher skips DoF work at aperture 0).
   if (s.effects.dof == "off") s.effects.dof = "stochastic";

@@ -15,7 +15,7 @@ double shape_value(const BindingConfig& b, double n) {
 
 BindingEngine::BindingEngine(const DeviceConfig& config, std::string source_name)
     : bindings_(config.bindings), state_(config.bindings.size()), dominant_axis_(config.dominant_axis),
-      source_(std::move(source_name)) {
+      source_(std::move(source_name)), layers_(config.layers) {
   for (std::size_t i = 0; i < bindings_.size(); ++i) by_input_.insert({bindings_[i].input, i});
 }
 
@@ -29,6 +29,31 @@ ControlEvent BindingEngine::make(const BindingConfig& b, ControlChange change, d
   return e;
 }
 
+const std::string& BindingEngine::layer() const {
+  static const std::string none;
+  return layers_.empty() ? none : layers_[layer_];
+}
+
+bool BindingEngine::active(std::size_t i) const {
+  return bindings_[i].layer.empty() || (!layers_.empty() && bindings_[i].layer == layers_[layer_]);
+}
+
+void BindingEngine::next_layer(std::int64_t now_ns, std::vector<ControlEvent>& out) {
+  if (layers_.size() < 2) return;
+  advance(now_ns, out);  // what the leaving bindings integrated so far still counts
+  const std::size_t next = (layer_ + 1) % layers_.size();
+  for (std::size_t i = 0; i < bindings_.size(); ++i) {
+    if (bindings_[i].layer.empty() || bindings_[i].layer == layers_[next] || !active(i)) continue;
+    State& s = state_[i];
+    s.held = 0;  // a deflection held while switching must not keep moving the old control
+    if (s.pressed && bindings_[i].mode == BindMode::Hold) out.push_back(make(bindings_[i], ControlChange::Hold, 0.0, now_ns));
+    s.pressed = false;
+    s.has_last = false;
+  }
+  layer_ = next;
+  if (dominant_axis_) update_dominant();
+}
+
 void BindingEngine::integrate(std::int64_t until_ns) {
   if (!integrated_once_) {
     integrated_once_ = true;
@@ -40,7 +65,7 @@ void BindingEngine::integrate(std::int64_t until_ns) {
   integrated_until_ = until_ns;
   double dt = dt_ns * 1e-9;
   for (std::size_t i = 0; i < bindings_.size(); ++i) {
-    if (bindings_[i].mode != BindMode::Rate) continue;
+    if (bindings_[i].mode != BindMode::Rate || !active(i)) continue;
     bool passes = !dominant_axis_ || !bindings_[i].dominant || std::int64_t(i) == dominant_;
     if (passes) state_[i].pending += state_[i].held * bindings_[i].sensitivity * dt;
   }
@@ -50,7 +75,7 @@ void BindingEngine::update_dominant() {
   dominant_ = -1;
   double best = 0;
   for (std::size_t i = 0; i < bindings_.size(); ++i) {
-    if (bindings_[i].mode != BindMode::Rate || !bindings_[i].dominant) continue;
+    if (bindings_[i].mode != BindMode::Rate || !bindings_[i].dominant || !active(i)) continue;
     double m = std::fabs(state_[i].held);
     if (m > best) { best = m; dominant_ = std::int64_t(i); }
   }
@@ -62,9 +87,14 @@ void BindingEngine::on_event(const DeviceEvent& e, std::vector<ControlEvent>& ou
     ++unbound_;
     return;
   }
-  for (auto it = first; it != last; ++it) {
-    const BindingConfig& b = bindings_[it->second];
-    State& s = state_[it->second];
+  // Which bindings act is decided before any of them runs: a layer switch must not let the same press through
+  // a binding of the layer it switches to.
+  std::vector<std::size_t> acting;
+  for (auto it = first; it != last; ++it)
+    if (active(it->second)) acting.push_back(it->second);
+  for (std::size_t index : acting) {
+    const BindingConfig& b = bindings_[index];
+    State& s = state_[index];
     switch (b.mode) {
       case BindMode::Relative: {
         double delta = e.value;
@@ -104,6 +134,14 @@ void BindingEngine::on_event(const DeviceEvent& e, std::vector<ControlEvent>& ou
         s.has_last = true;
         s.last_value = v;
         out.push_back(make(b, ControlChange::Absolute, v, e.time_ns));
+        break;
+      }
+      case BindMode::Layer: {
+        if (e.kind != InputKind::Button) { ++mismatched_; break; }
+        const bool pressed = e.value != 0;
+        if (pressed == s.pressed) break;
+        s.pressed = pressed;
+        if (pressed) next_layer(e.time_ns, out);
         break;
       }
       case BindMode::Trigger:

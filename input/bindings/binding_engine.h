@@ -9,6 +9,9 @@
 //             cause a jump). With dominant_axis, only the most deflected rate binding passes at a time.
 //   absolute  position normalized to [0, 1], deadzone at the low end, curve, invert, mapped onto range.
 //   trigger / hold / step   button press -> Trigger, press/release -> Hold 1/0, press -> +sensitivity.
+//   layer     button press -> the device's next layer. A binding with a `layer` acts only while the device is
+//             in it (a 3D mouse's "view" and "lens" modes: the same tilt orbits or tilts the plane of focus);
+//             leaving a layer ends its bindings as an unplug would (deflections zeroed, holds released).
 #pragma once
 
 #include <cstdint>
@@ -39,6 +42,8 @@ class BindingEngine {
   // (a 3D mouse unplugged while deflected must not keep the camera spinning).
   void release_all(std::int64_t now_ns, std::vector<ControlEvent>& out);
 
+  // The layer the device is in ("" when it has none).
+  const std::string& layer() const;
   std::uint64_t unbound_events() const { return unbound_; }
   std::uint64_t mismatched_events() const { return mismatched_; }
   const std::string& source_name() const { return source_; }
@@ -56,6 +61,8 @@ class BindingEngine {
   };
   void integrate(std::int64_t until_ns);
   void update_dominant();
+  bool active(std::size_t binding) const;
+  void next_layer(std::int64_t now_ns, std::vector<ControlEvent>& out);
   ControlEvent make(const BindingConfig& b, ControlChange change, double value, std::int64_t t) const;
 
   std::vector<BindingConfig> bindings_;
@@ -66,6 +73,8 @@ class BindingEngine {
   bool integrated_once_ = false;
   std::int64_t integrated_until_ = 0;
   std::string source_;
+  std::vector<std::string> layers_;
+  std::size_t layer_ = 0;
   std::uint64_t unbound_ = 0, mismatched_ = 0;
 };
 

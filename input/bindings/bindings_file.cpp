@@ -1,5 +1,6 @@
 #include "input/bindings/bindings_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -35,6 +36,7 @@ const char* to_string(BindMode m) {
     case BindMode::Trigger: return "trigger";
     case BindMode::Hold: return "hold";
     case BindMode::Step: return "step";
+    case BindMode::Layer: return "layer";
   }
   return "?";
 }
@@ -162,16 +164,22 @@ GpioLineRef parse_line(Reader& r, const std::string& key, const std::string& chi
 BindingConfig parse_binding(Reader& r) {
   BindingConfig b;
   b.input = r.string("input", "", true);
-  b.control = r.string("control", "", true);
-  if (!is_known_control(b.control)) r.fail("control", "unknown control '" + b.control + "' (see config/controls.md)");
   std::string mode = r.string("mode", "");
   static const std::pair<const char*, BindMode> modes[] = {
       {"relative", BindMode::Relative}, {"rate", BindMode::Rate}, {"absolute", BindMode::Absolute},
-      {"trigger", BindMode::Trigger},   {"hold", BindMode::Hold}, {"step", BindMode::Step}};
+      {"trigger", BindMode::Trigger},   {"hold", BindMode::Hold}, {"step", BindMode::Step},
+      {"layer", BindMode::Layer}};
   bool found = mode.empty();
   for (auto& [name, m] : modes)
     if (mode == name) { b.mode = m; found = true; }
-  if (!found) r.fail("mode", "unknown mode '" + mode + "' (relative, rate, absolute, trigger, hold, step)");
+  if (!found) r.fail("mode", "unknown mode '" + mode + "' (relative, rate, absolute, trigger, hold, step, layer)");
+  if (b.mode == BindMode::Layer) {  // switches the device's layer: no control of the kiosk's
+    if (r.get("control")) r.fail("control", "a mode = \"layer\" binding switches the device's layer and takes no control");
+  } else {
+    b.control = r.string("control", "", true);
+    if (!is_known_control(b.control)) r.fail("control", "unknown control '" + b.control + "' (see config/controls.md)");
+  }
+  b.layer = r.string("layer", "");
   b.sensitivity = r.number("sensitivity", 1.0, -1e9, 1e9);
   b.deadzone = r.number("deadzone", 0.0, 0.0, 1.0, true);
   std::string curve = r.string("curve", "linear");
@@ -257,10 +265,19 @@ DeviceConfig parse_device(Reader& r, const std::string& origin) {
     gr.finish();
   }
 
+  d.layers = r.strings("layers");
+  for (std::size_t i = 0; i < d.layers.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (d.layers[i] == d.layers[j]) r.fail("layers", "layer '" + d.layers[i] + "' is named twice");
   if (const toml::array* binds = r.array_of_tables("bind")) {
     for (std::size_t i = 0; i < binds->size(); ++i) {
       Reader br(*(*binds)[i].as_table(), r.key_path("bind[" + std::to_string(i) + "]"), origin);
       d.bindings.push_back(parse_binding(br));
+      const BindingConfig& b = d.bindings.back();
+      if (!b.layer.empty() && std::find(d.layers.begin(), d.layers.end(), b.layer) == d.layers.end())
+        br.fail("layer", "unknown layer '" + b.layer + "' (the device's layers = [...] must name it)");
+      if (b.mode == BindMode::Layer && d.layers.size() < 2)
+        br.fail("mode", "a layer switch needs at least two layers in the device's layers = [...]");
     }
   }
   r.finish();

@@ -10,7 +10,8 @@ const std::vector<std::string>& known_control_names() {
       "fbcc.mode",      "fbcc.strength", "edge.color",      "camera.yaw",      "camera.pitch",
       "camera.roll",    "camera.pan_x", "camera.pan_y",     "camera.zoom",     "focus.pick",
       "focus.sweep",    "focus.lock",   "preset.next",      "snapshot",        "reset",
-      "study.yes",      "study.no",     "study.next",
+      "study.yes",      "study.no",     "study.next",       "focus.tilt_x",    "focus.tilt_y",
+      "focus.along",    "camera.rock",  "camera.rock_amplitude", "camera.rock_period", "camera.rock_axis",
   };
   return names;
 }

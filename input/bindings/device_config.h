@@ -47,6 +47,7 @@ enum class BindMode {
   Trigger,   // Button press -> Trigger
   Hold,      // Button -> Hold 1 while pressed, 0 on release
   Step,      // Button press -> Relative change of `sensitivity`
+  Layer,     // Button press -> the device's next binding layer (no control; see DeviceConfig::layers)
 };
 const char* to_string(BindMode mode);
 
@@ -65,6 +66,7 @@ struct BindingConfig {
   double max_gain = 8.0;
   double range_lo = 0.0, range_hi = 1.0;  // absolute: control values at the input's min and max
   bool dominant = true;      // rate bindings of a dominant_axis device take part in the filter
+  std::string layer;         // "" = always active; else only while the device is in this layer
 };
 
 struct DeviceConfig {
@@ -74,6 +76,7 @@ struct DeviceConfig {
   bool grab = true;           // evdev: EVIOCGRAB so keys do not reach the console
   bool led = true;            // switch the device LED on while it is in use (3D mice, PowerMate)
   bool dominant_axis = false; // 3D mice: only the most deflected rate axis passes each sample
+  std::vector<std::string> layers;  // named binding layers, e.g. {"view", "lens"}; the device starts in the first
   GenericHidOptions hid;      // driver "hid" / "radial": renames and descriptor overrides
   GpioConfig gpio;            // drivers "gpio-encoder" / "gpio-button"
   std::vector<BindingConfig> bindings;

@@ -27,6 +27,7 @@ struct DeviceStatus {
   std::uint64_t ignored_reports = 0; // not understood (short, long, unknown ID, garbage)
   std::uint64_t events = 0;          // normalized events produced
   std::int64_t last_event_ns = 0;
+  std::string layer;                 // the bindings layer it is in ("view", "lens"), "" when it has none
 };
 
 }  // namespace fdvr

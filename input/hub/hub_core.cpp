@@ -96,7 +96,10 @@ std::size_t HubCore::source_count() const {
 std::vector<DeviceStatus> HubCore::status() const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::vector<DeviceStatus> list;
-  for (const Source& s : sources_) list.push_back(s.status);
+  for (const Source& s : sources_) {
+    list.push_back(s.status);
+    if (s.engine) list.back().layer = s.engine->layer();
+  }
   return list;
 }
 

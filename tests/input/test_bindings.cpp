@@ -213,3 +213,79 @@ TEST(BindingsFile, ControlListMatchesControlsDoc) {
   std::set<std::string> known(known_control_names().begin(), known_control_names().end());
   EXPECT_EQ(known, documented);
 }
+
+// Binding layers: the 3D mouse's "view" and "lens" modes. The same tilt orbits in one and tilts the plane of
+// focus in the other; switching ends the old layer's deflection at once and never leaks the switching press.
+TEST(Bindings, LayersSwitchWhatTheSameInputDrives) {
+  DeviceConfig d = one_device(
+      "[[device.bind]]\ninput = \"rx\"\nlayer = \"view\"\ncontrol = \"camera.pitch\"\nmode = \"rate\"\nsensitivity = 100\n"
+      "[[device.bind]]\ninput = \"rx\"\nlayer = \"lens\"\ncontrol = \"focus.tilt_x\"\nmode = \"rate\"\nsensitivity = 10\n"
+      "[[device.bind]]\ninput = \"rz\"\ncontrol = \"camera.yaw\"\nmode = \"rate\"\nsensitivity = 50\n"
+      "[[device.bind]]\ninput = \"button.1\"\nlayer = \"lens\"\ncontrol = \"focus.along\"\nmode = \"trigger\"\n"
+      "[[device.bind]]\ninput = \"button.2\"\nmode = \"layer\"\n",
+      "layers = [\"view\", \"lens\"]");
+  BindingEngine e(d, "dev");
+  EXPECT_EQ(e.layer(), "view");
+  std::vector<ControlEvent> out;
+  auto button = [&](const char* b, double v, std::int64_t t) { e.on_event({0, b, InputKind::Button, v, 0, 1, t}, out); };
+  e.advance(0, out);
+  e.on_event(abs_event("rx", 350, 0), out);  // full tilt, held
+  e.on_event(abs_event("rz", 350, 0), out);  // full twist, held, in every layer
+  e.advance(100 * kMs, out);
+  EXPECT_NEAR(sum_for(out, "camera.pitch"), 10.0, 1e-9);
+  EXPECT_EQ(sum_for(out, "focus.tilt_x"), 0.0);
+  button("button.1", 1, 110 * kMs);  // no focus.along in view mode
+  button("button.1", 0, 120 * kMs);
+  out.clear();
+  button("button.2", 1, 200 * kMs);  // -> lens: what pitch integrated up to the switch is emitted, then it stops
+  EXPECT_EQ(e.layer(), "lens");
+  EXPECT_NEAR(sum_for(out, "camera.pitch"), 10.0, 1e-9);
+  button("button.2", 0, 210 * kMs);
+  out.clear();
+  e.advance(400 * kMs, out);  // the cap is still tilted, but the lens binding waits for a report of its own
+  EXPECT_EQ(sum_for(out, "camera.pitch"), 0.0);
+  EXPECT_EQ(sum_for(out, "focus.tilt_x"), 0.0);
+  EXPECT_NEAR(sum_for(out, "camera.yaw"), 50.0 * 0.2, 1e-9);  // the twist kept going through the switch
+  out.clear();
+  e.on_event(abs_event("rx", 175, 400 * kMs), out);
+  e.advance(600 * kMs, out);
+  EXPECT_NEAR(sum_for(out, "focus.tilt_x"), 0.5 * 10 * 0.2, 1e-9);
+  EXPECT_EQ(sum_for(out, "camera.pitch"), 0.0);
+  out.clear();
+  button("button.1", 1, 700 * kMs);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].control, "focus.along");
+  button("button.1", 0, 710 * kMs);
+  button("button.2", 1, 800 * kMs);  // back to view
+  EXPECT_EQ(e.layer(), "view");
+}
+
+TEST(BindingsFile, LayerMistakesNameTheKey) {
+  auto fails = [](const std::string& text, const std::string& expect) {
+    try {
+      parse_bindings(text, "t.toml");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
+    }
+  };
+  const std::string dev = "[[device]]\ndriver = \"spacemouse\"\n";
+  fails(dev + "layers = [\"view\"]\n[[device.bind]]\ninput = \"rx\"\nlayer = \"lens\"\ncontrol = \"camera.yaw\"\n",
+        "device[0].bind[0].layer");
+  fails(dev + "[[device.bind]]\ninput = \"button.2\"\nmode = \"layer\"\n", "needs at least two layers");
+  fails(dev + "layers = [\"a\", \"b\"]\n[[device.bind]]\ninput = \"button.2\"\nmode = \"layer\"\ncontrol = \"reset\"\n",
+        "takes no control");
+  fails(dev + "layers = [\"a\", \"a\"]\n", "named twice");
+  // The shipped 3D mouse file: two modes, the tilts drive the plane of focus in the second.
+  BindingsConfig sm = load_bindings_file(test::shipped_bindings("spacemouse.toml"));
+  const DeviceConfig& m = sm.devices.at(0);
+  ASSERT_EQ(m.layers, (std::vector<std::string>{"view", "lens"}));
+  std::set<std::string> lens;
+  for (const BindingConfig& b : m.bindings)
+    if (b.layer == "lens") lens.insert(b.control);
+  EXPECT_TRUE(lens.count("focus.tilt_x") && lens.count("focus.tilt_y") && lens.count("focus.along"));
+  BindingsConfig kb = load_bindings_file(test::shipped_bindings("knob_box_example.toml"));
+  std::set<std::string> knobs;
+  for (const BindingConfig& b : kb.devices.at(0).bindings) knobs.insert(b.control);
+  EXPECT_TRUE(knobs.count("focus.tilt_x") && knobs.count("focus.tilt_y"));
+}
