@@ -12,9 +12,10 @@ endif()
 
 add_library(focusdvr_kiosk_core STATIC
   controls.cpp script.cpp kiosk_config.cpp state_file.cpp adaptive_quality.cpp focus_tools.cpp view_state.cpp
-  keyboard_mouse.cpp platform_report.cpp)
+  keyboard_mouse.cpp platform_report.cpp rocking.cpp)
 target_include_directories(focusdvr_kiosk_core PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(focusdvr_kiosk_core PUBLIC focusdvr_scene focusdvr_kms_select focusdvr_headers focusdvr_os)
+target_link_libraries(focusdvr_kiosk_core PUBLIC focusdvr_scene focusdvr_kms_select focusdvr_headers focusdvr_os
+                      focusdvr_image_io)
 
 # Dear ImGui for the HUD, with its OpenGL 3 (ES 3) backend. Either Debian's libimgui-dev (pkg-config; it ships
 # the backends' sources as examples), or a folder FOCUSDVR_IMGUI_SOURCE_DIR holding imgui.h and

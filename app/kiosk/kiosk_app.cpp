@@ -30,6 +30,7 @@
 #include "platform/image/image_io.h"
 #include "platform/os/atomic_file.h"
 #include "platform_report.h"
+#include "rocking.h"
 #include "sample_window.h"
 #include "script.h"
 #include "state_file.h"
@@ -127,6 +128,10 @@ class Kiosk {
   void handle(const ControlEvent& e, bool from_user);
   void act(const std::string& action, const ControlEvent& e);
   void render_frame(std::int64_t now);
+  void ensure_transfer(const Scene& scene);
+  void focus_along(std::int64_t now);
+  void rock_step(std::int64_t now);
+  void set_rocking(bool on, std::int64_t now);
   void reload_config();
   void write_pending_snapshots();
   void save_image(const Image& img, const std::string& path, const char* what);
@@ -148,6 +153,12 @@ class Kiosk {
   ControlRegistry controls_;
   KeyboardMouse keyboard_;
   FocusSweep sweep_;
+  FocusAlong along_;
+  RockCache rock_cache_;           // rocking: the converged poses (rocking.h)
+  bool rocking_ = false, study_rock_started_ = false;
+  int rock_refined_ = 0, rock_shown_ = -1;
+  long rock_presented_ = 0;        // playback frames presented since the rock started
+  std::int64_t rock_start_ns_ = 0;
   ScriptPlayer script_, demo_;
   bool demo_active_ = false;
   std::unique_ptr<AdaptiveQuality> quality_;
@@ -166,7 +177,7 @@ class Kiosk {
   bool hud_visible_ = true;
   std::int64_t last_change_ns_ = 0, last_user_ns_ = 0, oldest_unpresented_ns_ = 0;
   int accumulated_ = 0;
-  bool converged_ = false, pick_pending_ = false;
+  bool converged_ = false, pick_pending_ = false, along_pending_ = false;
   int snapshots_pending_ = 0, snapshot_count_ = 0;
   long frames_ = 0;
   QualityLevel level_;
@@ -203,6 +214,8 @@ void Kiosk::load_scene() {
   view_ = std::make_unique<KioskView>(scene, volume_, display_->width(), display_->height());
   controls_ = ControlRegistry();
   view_->configure(controls_);
+  configure_rock_controls(controls_, cfg_.rock);
+  set_rocking(false, 0);
   renderer_->set_volume(volume_);
   table_key_.clear();
   spdlog::info("scene {}: volume {} ({}x{}x{}), {} materials", scene.origin, volume_.source, volume_.dims.x,
@@ -231,6 +244,8 @@ void Kiosk::write_pending_snapshots() {
 void Kiosk::act(const std::string& a, const ControlEvent& e) {
   if (a == "focus.pick") {
     pick_pending_ = true;
+  } else if (a == "focus.along") {
+    along_pending_ = true;
   } else if (a == "snapshot") {
     // A converged view is saved as it is now (before any later event of the same batch changes it); a
     // moving one once it has converged.
@@ -263,6 +278,7 @@ void Kiosk::act(const std::string& a, const ControlEvent& e) {
 void Kiosk::handle(const ControlEvent& e, bool from_user) {
   if (from_user) {
     last_user_ns_ = e.time_ns;
+    if (rocking_ && stops_rocking(e.control)) controls_.set("camera.rock", 0);  // any input stops the rock
     if (demo_active_) {  // any input returns control at once
       demo_active_ = false;
       spdlog::info("demo mode ended by {}", e.source);
@@ -293,6 +309,7 @@ void Kiosk::handle(const ControlEvent& e, bool from_user) {
   if (out.changed || !out.action.empty()) {
     if (oldest_unpresented_ns_ == 0) oldest_unpresented_ns_ = e.time_ns;
   }
+  if (out.changed && out.control != "camera.rock") rock_cache_.drop();  // the poses no longer show the view
   if (out.changed || out.action == "reset" || out.action == "preset.next") {
     last_change_ns_ = std::max(last_change_ns_, e.time_ns);
     accumulated_ = 0;
@@ -339,15 +356,7 @@ void Kiosk::render_frame(std::int64_t now) {
   const int w = std::max(16, int(std::lround(dw * level_.scale))), h = std::max(16, int(std::lround(dh * level_.scale)));
   Scene scene = view_->scene_for(controls_, w, h);
   params_ = build_render_params(scene, volume_);
-  // The TF is re-baked only when the preset or a material's blur changed.
-  std::string key = std::to_string(int(controls_.value("preset.index")));
-  for (const Material& m : scene.tf.materials) key += "," + std::to_string(m.blur);
-  if (key != table_key_) {
-    table_ = build_transfer_table(scene, volume_);
-    renderer_->set_transfer(table_);
-    table_key_ = key;
-    accumulated_ = 0;
-  }
+  ensure_transfer(scene);
   params_.step_mm *= level_.step_factor;
   const bool accumulate = !moving && accumulated_ > 0;
   params_.frame = moving ? uint32_t(frames_) : uint32_t(accumulated_);
@@ -376,6 +385,128 @@ void Kiosk::render_frame(std::int64_t now) {
 #endif
   // A screenshot is the framebuffer before the swap (afterwards its contents are undefined).
   if (!opt_.screenshot_path.empty()) screenshot_ = read_framebuffer_rgba(dw, dh), shot_w_ = dw, shot_h_ = dh;
+}
+
+// The TF is re-baked only when the preset or a material's blur changed.
+void Kiosk::ensure_transfer(const Scene& scene) {
+  std::string key = std::to_string(int(controls_.value("preset.index")));
+  for (const Material& m : scene.tf.materials) key += "," + std::to_string(m.blur);
+  if (key != table_key_) {
+    table_ = build_transfer_table(scene, volume_);
+    renderer_->set_transfer(table_);
+    table_key_ = key;
+    accumulated_ = 0;
+  }
+}
+
+// "Focus along": a point under the pointer (or the study author's crosshair, or the screen centre); the second
+// one tilts the plane of focus through both.
+void Kiosk::focus_along(std::int64_t now) {
+  Scene s = view_->scene_for(controls_, display_->width(), display_->height());
+  RenderParams full = build_render_params(s, volume_);
+  ensure_transfer(s);
+  float px = 0.5f * float(display_->width()), py = 0.5f * float(display_->height());
+  if (keyboard_.pick_at_pointer()) px = float(keyboard_.pick_x()), py = float(keyboard_.pick_y());
+  keyboard_.clear_pick();
+#if FOCUSDVR_HAVE_STUDY
+  if (study_ && opt_.study_author) {
+    const auto [u, v] = study_->crosshair();
+    px = float(u * display_->width()), py = float(v * display_->height());
+  }
+#endif
+  const FocusAlong::Result r = along_.pick(full, volume_, table_, px, py, float(cfg_.pick_threshold));
+  if (r.plane) {
+    bool changed = controls_.set("focus_distance", r.fit.focus_mm);
+    changed = controls_.set("focus.tilt_x", r.fit.tilt_x_deg) || changed;
+    changed = controls_.set("focus.tilt_y", r.fit.tilt_y_deg) || changed;
+    if (changed) {
+      last_change_ns_ = now;
+      accumulated_ = 0;
+      converged_ = false;
+      rock_cache_.drop();
+      if (saver_) saver_->changed(now);
+    }
+  }
+  spdlog::info("{}", r.message);
+  message_ = r.message;
+  message_until_ns_ = now + 3000000000LL;
+}
+
+void Kiosk::set_rocking(bool on, std::int64_t now) {
+  if (on == rocking_) return;
+  rocking_ = on;
+  rock_cache_.reset(0, 0, 0);  // frees the frames when stopping; sized on the first step when starting
+  rock_refined_ = 0;
+  rock_shown_ = -1;
+  rock_presented_ = 0;
+  rock_start_ns_ = now;
+  if (on) {
+    sweep_.stop();  // a sweeping focus would drop the poses at every frame
+    controls_.set("focus.sweep", 0);
+  } else {
+    accumulated_ = 0;  // the screen shows a rocked pose: render the still view again
+    converged_ = false;
+  }
+  spdlog::info("rocking {}", on ? "started" : "stopped");
+}
+
+// One step of the rock: render one refinement frame of the next missing pose (at full resolution and step,
+// not presented), or, once all K are converged, show the pose due now.
+void Kiosk::rock_step(std::int64_t now) {
+  const RockSettings rs = rock_settings(controls_, cfg_.rock);
+  const int w = display_->width(), h = display_->height();
+  if (!rock_cache_.matches(rs.poses, w, h)) rock_cache_.reset(rs.poses, w, h);
+  if (const int pose = rock_cache_.next_missing(); pose >= 0) {
+    Scene scene = view_->scene_for(controls_, w, h);
+    rock_camera(scene.camera, scene.lens.focus_mm ? *scene.lens.focus_mm : view_->start_distance_mm(),
+                rock_angle_deg(rs, pose), rs.axis);
+    RenderParams p = build_render_params(scene, volume_);
+    ensure_transfer(scene);
+    p.frame = uint32_t(rock_refined_);
+    render_ms_ = renderer_->render(p, rock_refined_ > 0);
+    const int refine = std::max(cfg_.refine_frames, scene.quality.frames);
+    if (++rock_refined_ >= refine) {
+      Image img;
+      renderer_->read_image(img);
+      rock_cache_.store(pose, img);
+      rock_refined_ = 0;
+      if (hud_visible_) {  // the still view stays on screen; the HUD tells how far the poses are
+        presenter_->draw(display_->framebuffer(), w, h);
+        hud_->draw(hud_model(), w, h, 1.0 / 60);
+        display_->present();
+      }
+      if (rock_cache_.complete()) {
+        rock_start_ns_ = now_ns();  // playback starts at pose 0
+        spdlog::info("rocking: {} poses converged, {:.1f} MB", rs.poses, double(rock_cache_.bytes()) / 1e6);
+      }
+    }
+    return;
+  }
+  const int pose = rock_pose_at(rs, double(now - rock_start_ns_) * 1e-9);
+  if (pose == rock_shown_) {  // the screen already shows it: look again in a quarter of a pose's time
+    display_->wait_events(std::max(1e-3, std::min(0.25 * rs.period_s / (2.0 * rs.poses), cfg_.wait_timeout_ms * 1e-3)));
+    return;
+  }
+  presenter_->upload_rgba8(rock_cache_.frame(pose).data(), w, h);
+  presenter_->draw(display_->framebuffer(), w, h);
+  if (hud_visible_) hud_->draw(hud_model(), w, h, last_frame_ns_ ? double(now - last_frame_ns_) * 1e-9 : 1.0 / 60);
+  display_->present();
+  rock_shown_ = pose;
+  ++rock_presented_;
+  if (!opt_.frames_out_dir.empty()) {
+    Image img(w, h);
+    const std::vector<std::uint8_t>& px = rock_cache_.frame(pose);
+    for (size_t i = 0; i < img.pixels.size(); ++i)
+      img.pixels[i] = {px[i * 4] / 255.f, px[i * 4 + 1] / 255.f, px[i * 4 + 2] / 255.f, 1.f};
+    char name[64];
+    std::snprintf(name, sizeof name, "/frame_%05ld.png", frames_);
+    write_image(img, opt_.frames_out_dir + name);
+  }
+  const std::int64_t presented = now_ns();
+  frame_ms_ = last_frame_ns_ ? double(presented - last_frame_ns_) * 1e-6 : 0.0;
+  if (last_frame_ns_) frame_times_ms_.add(frame_ms_);
+  last_frame_ns_ = presented;
+  ++frames_;
 }
 
 HudModel Kiosk::hud_model() const {
@@ -407,7 +538,8 @@ HudModel Kiosk::hud_model() const {
   if (demo_active_) m.devices.push_back({"demo", "playing (any input stops it)"});
 #if FOCUSDVR_HAVE_INPUT
   if (hub_)
-    for (const DeviceStatus& d : hub_->device_status()) m.devices.push_back({d.name, to_string(d.state)});
+    for (const DeviceStatus& d : hub_->device_status())
+      m.devices.push_back({d.name, std::string(to_string(d.state)) + (d.layer.empty() ? "" : ", " + d.layer + " mode")});
 #endif
   m.backend = renderer_->device_name();
   m.frame_ms = frame_ms_;
@@ -419,7 +551,11 @@ HudModel Kiosk::hud_model() const {
   m.image_h = params_.camera.height;
   const int refine = std::max(cfg_.refine_frames, view_->base().quality.frames);
   char st[96];
-  if (sweep_.running() || accumulated_ == 0) std::snprintf(st, sizeof st, "moving");
+  if (rocking_ && !rock_cache_.complete())
+    std::snprintf(st, sizeof st, "rocking: converging pose %d/%d", rock_cache_.ready() + 1, int(cfg_.rock.poses));
+  else if (rocking_)
+    std::snprintf(st, sizeof st, "rocking, %d poses, %.0f MB", int(cfg_.rock.poses), double(rock_cache_.bytes()) / 1e6);
+  else if (sweep_.running() || accumulated_ == 0) std::snprintf(st, sizeof st, "moving");
   else if (accumulated_ < refine) std::snprintf(st, sizeof st, "refining %d/%d", accumulated_, refine);
   else std::snprintf(st, sizeof st, "converged %d, idle", accumulated_);
   m.state = st;
@@ -449,6 +585,8 @@ void Kiosk::dump_state() const {
   j["image"] = {params_.camera.width, params_.camera.height};
   j["latency_ms"] = stats(latencies_ms_);
   j["snapshots"] = snapshot_count_;
+  j["rocking"] = {{"active", rocking_}, {"poses", rock_cache_.ready()}, {"complete", rock_cache_.complete()},
+                  {"bytes", rock_cache_.bytes()}, {"presented", rock_presented_}};
   // The C heap as glibc sees it: with the resident size this tells live growth (a leak, a growing container)
   // from fragmentation (the soak's memory report).
   const struct mallinfo2 mi = mallinfo2();
@@ -477,6 +615,7 @@ int Kiosk::run() {
     study_->scene();       // a bad case scene is an error now, before the display opens
     cfg_.state_file.clear();   // every case starts from its own view
     cfg_.demo_after_min = 0;
+    cfg_.rock.after_idle_s = 0;  // a case rocks only when its study file says so
   }
 #else
   if (!opt_.study_path.empty()) throw InputError("--study needs the study library (this build has FOCUSDVR_STUDY off)");
@@ -626,7 +765,13 @@ int Kiosk::run() {
     if (study_) {  // the case clock; the next case's scene (its clock waits until that image has converged)
       study_->tick(now, converged_);
       study_->observe(controls_, now);
+      // An interactive case with rocking = true rocks once its image is shown (observe() logs camera.rock).
+      if (study_->case_rocking() && !study_rock_started_) {
+        study_rock_started_ = true;
+        controls_.set("camera.rock", 1);
+      }
       if (study_->take_scene_change()) {
+        study_rock_started_ = false;
         load_scene();
         accumulated_ = 0;
         converged_ = false;
@@ -634,6 +779,14 @@ int Kiosk::run() {
       }
     }
 #endif
+    if (along_pending_) {
+      along_pending_ = false;
+      focus_along(now);
+    }
+    // Rocking: on the control, or by itself after the configured idle time; any input stops it (handle()).
+    if (cfg_.rock.after_idle_s > 0 && !rocking_ && now - last_user_ns_ > std::int64_t(cfg_.rock.after_idle_s * 1e9))
+      controls_.set("camera.rock", 1);
+    set_rocking(controls_.value("camera.rock") != 0, now);
     // A snapshot of a converged view is the image already rendered: no extra frame (which would add a sample).
     if (converged_) write_pending_snapshots();
     // 3. Render and present, or idle.
@@ -648,7 +801,10 @@ int Kiosk::run() {
       display_->present();
     }
 #endif
-    if (idle) {
+    if (rocking_) {
+      rock_step(now);
+      if (opt_.max_frames > 0 && frames_ >= opt_.max_frames) break;
+    } else if (idle) {
       if (auto_exit && script_.finished()) break;
       double timeout = cfg_.wait_timeout_ms * 1e-3;
 #if FOCUSDVR_HAVE_STUDY

@@ -82,6 +82,13 @@ KioskConfig parse_kiosk_config(const std::string& text, const std::string& origi
     c.sweep_band_mm = r.number("sweep_band_mm", c.sweep_band_mm, 0, 10000);
     c.pick_threshold = r.number("pick_threshold", c.pick_threshold, 0.01, 0.99);
   });
+  section(top, "rocking", origin, [&](TomlReader& r) {
+    c.rock.amplitude_deg = r.number("amplitude_deg", c.rock.amplitude_deg, 0.5, 15);
+    c.rock.period_s = r.number("period_s", c.rock.period_s, 0.5, 20);
+    c.rock.axis = r.choice("axis", c.rock.axis ? "horizontal" : "vertical", {"vertical", "horizontal"}) == "horizontal";
+    c.rock.poses = r.integer("poses", c.rock.poses, 2, 256);
+    c.rock.after_idle_s = r.number("after_idle_s", c.rock.after_idle_s, 0, 86400);
+  });
   section(top, "output", origin, [&](TomlReader& r) { c.snapshot_dir = r.string("snapshot_dir", c.snapshot_dir); });
   section(top, "privacy", origin, [&](TomlReader& r) { c.show_patient = r.boolean("show_patient", c.show_patient); });
   top.finish();

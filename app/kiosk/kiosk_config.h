@@ -5,6 +5,7 @@
 #include <string>
 
 #include "platform/display/display.h"
+#include "rocking.h"
 
 namespace fdvr {
 
@@ -39,6 +40,8 @@ struct KioskConfig {
   double sweep_rate_hz = 0.25;
   double sweep_band_mm = 0;       // 0: half the volume's depth range
   double pick_threshold = 0.3;    // accumulated opacity that counts as "the first significant opacity"
+  // [rocking]
+  RockSettings rock;              // motion parallax: amplitude, period, axis, poses K, idle start (rocking.h)
   // [output]
   std::string snapshot_dir = ".";
   // [privacy]

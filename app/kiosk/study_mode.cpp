@@ -23,7 +23,8 @@ using study::Phase;
 // the DoF-border false positives of still images?). The camera stays: the expert's mark is of this view.
 bool interactive_control(const std::string& name) {
   return name == "focus_distance" || name == "aperture" || name == "focus_half_range" || name == "focus.pick" ||
-         name == "focus.lock" || name.rfind("material.", 0) == 0;
+         name == "focus.lock" || name.rfind("material.", 0) == 0 || name == "focus.tilt_x" || name == "focus.tilt_y" ||
+         name == "focus.along" || name.rfind("camera.rock", 0) == 0;
 }
 
 bool pressed(const ControlEvent& e) {
@@ -183,12 +184,20 @@ bool StudyMode::intercept(const ControlEvent& e) {
   return !(live && interactive_control(n));
 }
 
+bool StudyMode::case_rocking() const {
+  if (!session_ || stage_ != Stage::Session) return false;
+  const Phase ph = session_->phase();
+  const study::Case* c = session_->current_case();
+  return c && c->rocking && c->trial == study::TrialType::Interactive && (ph == Phase::Viewing || ph == Phase::Marking);
+}
+
 void StudyMode::observe(const ControlRegistry& controls, std::int64_t now_ns) {
   if (!session_ || stage_ != Stage::Session) return;
   const Phase ph = session_->phase();
   const study::Case* c = session_->current_case();
   if (!c || c->trial != study::TrialType::Interactive || (ph != Phase::Viewing && ph != Phase::Marking)) return;
-  std::vector<std::string> names = {"focus_distance", "aperture", "focus_half_range"};
+  std::vector<std::string> names = {"focus_distance", "aperture", "focus_half_range", "focus.tilt_x", "focus.tilt_y",
+                                    "camera.rock"};
   for (size_t i = 0; i < controls.material_names().size(); ++i) names.push_back("material." + std::to_string(i) + ".blur");
   if (!baseline_valid_) {
     baseline_.clear();

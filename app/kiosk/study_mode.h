@@ -88,6 +88,10 @@ class StudyMode {
   void draw(int w, int h, std::int64_t now_ns);
 
   bool hud_allowed() const { return opt_.author; }
+  // The crosshair, 0..1 of the image (author mode picks "focus along" points with it).
+  std::pair<double, double> crosshair() const { return {pointer_u_, pointer_v_}; }
+  // The current trial asks for rocking (an interactive case with rocking = true).
+  bool case_rocking() const;
   bool session_finished() const;
   StudyScreen screen(int w, int h, std::int64_t now_ns) const;  // what draw() shows (tests, screenshots)
 

@@ -10,6 +10,6 @@ add_custom_command(OUTPUT ${preset_cpp}
 
 add_library(focusdvr_scene STATIC
   toml_reader.cpp scene_parse.cpp scene_overrides.cpp presets.cpp ${preset_cpp}
-  phantoms.cpp scene_build.cpp)
+  phantoms.cpp scene_build.cpp rock_pose.cpp)
 target_include_directories(focusdvr_scene PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(focusdvr_scene PUBLIC focusdvr_core focusdvr_io focusdvr_headers OpenMP::OpenMP_CXX)

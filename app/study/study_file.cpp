@@ -121,6 +121,9 @@ Case parse_case(const toml::table& t, const std::string& where, double default_l
   if (trial == "still") c.trial = TrialType::Still;
   else if (trial == "interactive") c.trial = TrialType::Interactive;
   else named.fail("trial", "value '" + trial + "' must be \"still\" or \"interactive\"");
+  c.rocking = named.boolean("rocking", false);
+  if (c.rocking && c.trial != TrialType::Interactive)
+    named.fail("rocking", "needs trial = \"interactive\" (a still trial shows one frozen image)");
   c.primary_question = named.string("primary");
   if (c.primary_question.empty()) named.fail("primary", "must not be empty");
   c.secondary_question = named.string("secondary");
@@ -251,6 +254,7 @@ std::string to_toml(const Study& s) {
                   {"secondary", c.secondary_question},
                   {"abnormal", c.abnormal},
                   {"time_limit_s", c.time_limit_s}};
+    if (c.rocking) t.insert("rocking", true);
     if (c.mark) {
       t.insert("mark", toml::table{{"patient_mm", toml::array{c.mark->patient_mm[0], c.mark->patient_mm[1],
                                                               c.mark->patient_mm[2]}},

@@ -48,6 +48,7 @@ struct Case {
   double time_limit_s = 15.0;
   std::optional<Arrow> arrow;
   TrialType trial = TrialType::Still;
+  bool rocking = false;  // interactive trials: the view rocks (motion parallax) from the start; logged as camera.rock
 };
 
 struct Study {

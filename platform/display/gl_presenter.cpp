@@ -92,9 +92,14 @@ void GlPresenter::upload(const Image& image) {
     staging_[i * 4 + 2] = to_byte(c.z);
     staging_[i * 4 + 3] = 255;
   }
+  upload_rgba8(staging_.data(), image.width, image.height);
+}
+
+void GlPresenter::upload_rgba8(const std::uint8_t* rgba, int w, int h) {
+  ensure_size(w, h);
   glBindTexture(GL_TEXTURE_2D, texture_);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, image.width, image.height, GL_RGBA, GL_UNSIGNED_BYTE, staging_.data());
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
 }
 
 void GlPresenter::draw(unsigned framebuffer, int fb_w, int fb_h) {

@@ -19,6 +19,8 @@ class GlPresenter {
 
   // CPU path: converts the float image to 8 bits (clamped, rounded as image_io's to_u8) and uploads it.
   void upload(const Image& image);
+  // Uploads w x h RGBA8 pixels as they are (top row first), e.g. frames kept by the kiosk's rocking cache.
+  void upload_rgba8(const std::uint8_t* rgba, int w, int h);
   // Makes the texture w x h (reallocating only when the size changes), e.g. before CUDA writes into it.
   void ensure_size(int w, int h);
   unsigned texture() const { return texture_; }

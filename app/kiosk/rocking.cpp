@@ -1,0 +1,66 @@
+#include "rocking.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "controls.h"
+#include "platform/image/image_io.h"
+
+namespace fdvr {
+
+void RockCache::reset(int poses, int width, int height) {
+  frames_.assign(size_t(std::max(0, poses)), {});
+  width_ = width;
+  height_ = height;
+}
+
+int RockCache::next_missing() const {
+  for (size_t i = 0; i < frames_.size(); ++i)
+    if (frames_[i].empty()) return int(i);
+  return -1;
+}
+
+int RockCache::ready() const {
+  int n = 0;
+  for (const auto& f : frames_) n += !f.empty();
+  return n;
+}
+
+void RockCache::store(int pose, const Image& img) {
+  if (pose < 0 || pose >= int(frames_.size()) || img.width != width_ || img.height != height_) return;
+  std::vector<std::uint8_t>& out = frames_[size_t(pose)];
+  out.resize(img.pixels.size() * 4);
+  for (size_t i = 0; i < img.pixels.size(); ++i) {
+    const Vec4& p = img.pixels[i];
+    out[i * 4] = to_u8(p.x);
+    out[i * 4 + 1] = to_u8(p.y);
+    out[i * 4 + 2] = to_u8(p.z);
+    out[i * 4 + 3] = 255;
+  }
+}
+
+std::size_t RockCache::bytes() const {
+  std::size_t n = 0;
+  for (const auto& f : frames_) n += f.size();
+  return n;
+}
+
+void configure_rock_controls(ControlRegistry& c, const RockSettings& d) {
+  c.set_range("camera.rock_amplitude", 0.5, 15, d.amplitude_deg);
+  c.set_range("camera.rock_period", 0.5, 20, d.period_s);
+  c.set_range("camera.rock_axis", 0, 1, d.axis);
+  for (const char* n : {"camera.rock_amplitude", "camera.rock_period", "camera.rock_axis"})
+    c.set(n, c.find(n)->default_value);  // the configured values, not the registry's built-in ones
+}
+
+RockSettings rock_settings(const ControlRegistry& c, const RockSettings& d) {
+  RockSettings s = d;
+  s.amplitude_deg = c.value("camera.rock_amplitude");
+  s.period_s = c.value("camera.rock_period");
+  s.axis = int(c.value("camera.rock_axis"));
+  return s;
+}
+
+bool stops_rocking(const std::string& control) { return control.rfind("camera.rock", 0) != 0; }
+
+}  // namespace fdvr

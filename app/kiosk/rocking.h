@@ -1,0 +1,53 @@
+// Rocking: motion parallax at full quality. The view swings a few degrees about the focus point, so what is
+// in focus stays put while nearer and farther structures slide apart, the depth cue a still image lacks.
+// A moving camera would be rendered at the adaptive (moving) quality; instead the kiosk renders K poses along
+// the swing once, each to convergence, keeps them as RGBA8 frames, and plays them back at the display's rate.
+// Any control change drops the frames (the view they show is no longer the view); any user input other than
+// the rocking controls stops the rocking.
+//
+// Memory: K * width * height * 4 bytes in host memory (RGBA8, the presenter texture's format), e.g. K = 16 at
+// 1920 x 1080: 132.7 MB. The GPU keeps only its usual frame and texture; playback uploads one frame per pose
+// change (8.3 MB at 1080p).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "app/scene/rock_pose.h"
+#include "kernels/image.h"
+
+namespace fdvr {
+
+class ControlRegistry;
+
+// The K converged frames, RGBA8, top row first.
+class RockCache {
+ public:
+  void reset(int poses, int width, int height);  // drops every frame
+  void drop() { reset(int(frames_.size()), width_, height_); }
+  bool matches(int poses, int width, int height) const {
+    return int(frames_.size()) == poses && width_ == width && height_ == height;
+  }
+  int next_missing() const;  // the first pose without a frame, -1 when all are there
+  bool complete() const { return next_missing() < 0 && !frames_.empty(); }
+  int ready() const;
+  void store(int pose, const Image& converged);  // rounded like the presenter's upload
+  const std::vector<std::uint8_t>& frame(int pose) const { return frames_[size_t(pose)]; }
+  std::size_t bytes() const;  // memory held now
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+ private:
+  std::vector<std::vector<std::uint8_t>> frames_;
+  int width_ = 0, height_ = 0;
+};
+
+// Reads the [rocking] defaults into the rocking controls (camera.rock_amplitude, _period, _axis).
+void configure_rock_controls(ControlRegistry& controls, const RockSettings& defaults);
+// The settings the controls have now (poses and idle time from `defaults`).
+RockSettings rock_settings(const ControlRegistry& controls, const RockSettings& defaults);
+// Whether a user event addressed to `control` stops a running rock (everything but the rocking controls).
+bool stops_rocking(const std::string& control);
+
+}  // namespace fdvr
