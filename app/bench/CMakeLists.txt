@@ -6,7 +6,7 @@ find_package(nlohmann_json QUIET)
 add_library(focusdvr_bench_metrics STATIC metrics.cpp)
 target_include_directories(focusdvr_bench_metrics PUBLIC ${CMAKE_SOURCE_DIR})
 
-add_executable(focusdvr-bench bench_main.cpp bench_runner.cpp bench_report.cpp)
+add_executable(focusdvr-bench bench_main.cpp bench_runner.cpp bench_report.cpp rocking_bench.cpp)
 target_link_libraries(focusdvr-bench PRIVATE focusdvr_bench_metrics focusdvr_scene focusdvr_image_io focusdvr_headers
                                              OpenMP::OpenMP_CXX)
 target_compile_definitions(focusdvr-bench PRIVATE FOCUSDVR_BENCH_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes")

@@ -11,6 +11,7 @@
 #include "bench_runner.h"
 #include "platform/error.h"
 #include "platform/tool_main.h"
+#include "rocking_bench.h"
 
 namespace {
 
@@ -37,6 +38,8 @@ int run(int argc, char** argv) {
   std::string progressive = "1,2,4,8,16", sizes = "512x512,1920x1080", backends = "cpu,cuda";
   std::string cpu_window = "full", gpu_window = "full";
   bool quick = false, quiet = false;
+  int rocking = 0, rocking_frames = 32;
+  double rocking_amplitude = 3.0;
   app.add_option("--scenes", scenes, "comma-separated scene names (files in --scene-dir) or scene file paths");
   app.add_option("--scene-dir", o.scene_dir, "folder of the bench's scene files");
   app.add_option("--data", o.data_dir, "shared data folder that relative volume sources are resolved against");
@@ -58,6 +61,11 @@ int run(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "no progress lines on stderr");
   std::string out = "bench-report";
   app.add_option("--out", out, "report folder (report.json, report.md, plots)");
+  app.add_option("--rocking", rocking, "instead of the matrix: the kiosk's rocking cache, K poses each converged "
+                 "(rocking.json)")->check(CLI::Range(0, 256));
+  app.add_option("--rocking-frames", rocking_frames, "progressive frames per rocking pose (render.refine_frames)")
+      ->check(CLI::Range(1, 4096));
+  app.add_option("--rocking-amplitude", rocking_amplitude, "rocking amplitude, degrees")->check(CLI::Range(0.5, 15.0));
   CLI11_PARSE(app, argc, argv);
 
   if (quick) {
@@ -85,9 +93,15 @@ int run(int argc, char** argv) {
   o.cpu_window = parse_window(cpu_window);
   o.gpu_window = parse_window(gpu_window);
 
-  fdvr::BenchReport report;
   std::string cmd;
   for (int i = 0; i < argc; ++i) cmd += (i ? " " : "") + std::string(i ? argv[i] : "focusdvr-bench");
+  if (rocking > 0) {
+    const std::string path =
+        fdvr::write_rocking_report(fdvr::run_rocking_bench(o, rocking, rocking_frames, rocking_amplitude), out, cmd);
+    std::fprintf(stderr, "focusdvr-bench: rocking report in %s\n", path.c_str());
+    return 0;
+  }
+  fdvr::BenchReport report;
   fdvr::MachineInfo machine = fdvr::probe_machine();
   report.machine = machine;
   report.command_line = cmd;
