@@ -35,7 +35,8 @@ FocusAlong::Result FocusAlong::pick(const RenderParams& p, const Volume& v, cons
   char buf[96];
   std::snprintf(buf, sizeof buf, "focus along: %.0f mm, tilt %.1f / %.1f deg", r.fit.focus_mm, r.fit.tilt_x_deg,
                 r.fit.tilt_y_deg);
-  r.message = !r.plane ? "focus along: " + r.fit.problem : r.fit.problem.empty() ? std::string(buf) : buf + (" (" + r.fit.problem + ")");
+  if (!r.plane) r.message = "focus along: " + r.fit.problem;
+  else r.message = r.fit.problem.empty() ? std::string(buf) : buf + (" (" + r.fit.problem + ")");
   return r;
 }
 

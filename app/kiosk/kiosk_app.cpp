@@ -158,6 +158,7 @@ class Kiosk {
   bool rocking_ = false, study_rock_started_ = false;
   int rock_refined_ = 0, rock_shown_ = -1;
   long rock_presented_ = 0;        // playback frames presented since the rock started
+  SampleWindow rock_present_ms_;   // playback: upload of the kept frame, draw, HUD and present
   std::int64_t rock_start_ns_ = 0;
   ScriptPlayer script_, demo_;
   bool demo_active_ = false;
@@ -487,6 +488,7 @@ void Kiosk::rock_step(std::int64_t now) {
     display_->wait_events(std::max(1e-3, std::min(0.25 * rs.period_s / (2.0 * rs.poses), cfg_.wait_timeout_ms * 1e-3)));
     return;
   }
+  const std::int64_t t0 = now_ns();
   presenter_->upload_rgba8(rock_cache_.frame(pose).data(), w, h);
   presenter_->draw(display_->framebuffer(), w, h);
   if (hud_visible_) hud_->draw(hud_model(), w, h, last_frame_ns_ ? double(now - last_frame_ns_) * 1e-9 : 1.0 / 60);
@@ -503,6 +505,7 @@ void Kiosk::rock_step(std::int64_t now) {
     write_image(img, opt_.frames_out_dir + name);
   }
   const std::int64_t presented = now_ns();
+  rock_present_ms_.add(double(presented - t0) * 1e-6);
   frame_ms_ = last_frame_ns_ ? double(presented - last_frame_ns_) * 1e-6 : 0.0;
   if (last_frame_ns_) frame_times_ms_.add(frame_ms_);
   last_frame_ns_ = presented;
@@ -586,7 +589,8 @@ void Kiosk::dump_state() const {
   j["latency_ms"] = stats(latencies_ms_);
   j["snapshots"] = snapshot_count_;
   j["rocking"] = {{"active", rocking_}, {"poses", rock_cache_.ready()}, {"complete", rock_cache_.complete()},
-                  {"bytes", rock_cache_.bytes()}, {"presented", rock_presented_}};
+                  {"bytes", rock_cache_.bytes()}, {"presented", rock_presented_},
+                  {"present_ms", stats(rock_present_ms_)}};
   // The C heap as glibc sees it: with the resident size this tells live growth (a leak, a growing container)
   // from fragmentation (the soak's memory report).
   const struct mallinfo2 mi = mallinfo2();

@@ -143,7 +143,8 @@ Volume oblique_vessel(int n) {
         val = lerpf(val, kContrast, coverage(r - kObliqueLumenMm, sp));
         // Rings of calcification in the wall every kRingPeriodMm: distance to the nearest ring's mid-plane.
         const float phase = std::fmod(s, kRingPeriodMm) - 0.5f * kRingPeriodMm;
-        const float ring = std::max(std::fabs(phase) - 0.5f * kRingWidthMm, std::fabs(r - kObliqueLumenMm - 0.5f * kWallMm) - kWallMm);
+        const float ring = std::max(std::fabs(phase) - 0.5f * kRingWidthMm,
+                                    std::fabs(r - kObliqueLumenMm - 0.5f * kWallMm) - kWallMm);
         val = lerpf(val, kCorticalBone, coverage(ring, sp));
         v.voxels[v.index(i, j, k)] = val;
       }

@@ -46,7 +46,8 @@ void BindingEngine::next_layer(std::int64_t now_ns, std::vector<ControlEvent>& o
     if (bindings_[i].layer.empty() || bindings_[i].layer == layers_[next] || !active(i)) continue;
     State& s = state_[i];
     s.held = 0;  // a deflection held while switching must not keep moving the old control
-    if (s.pressed && bindings_[i].mode == BindMode::Hold) out.push_back(make(bindings_[i], ControlChange::Hold, 0.0, now_ns));
+    if (s.pressed && bindings_[i].mode == BindMode::Hold)
+      out.push_back(make(bindings_[i], ControlChange::Hold, 0.0, now_ns));
     s.pressed = false;
     s.has_last = false;
   }

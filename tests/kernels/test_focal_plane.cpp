@@ -323,7 +323,8 @@ TEST(FocalPlane, TiltedGroundTruthDiffersFromTheUntiltedOne) {
   std::vector<std::string> tilted = base;
   tilted.push_back("lens.tilt_x_deg=35");
   tilted.push_back("lens.tilt_y_deg=-25");
-  const Image flat = test::render_scene(test::kSmallAngio, base).image, tilt = test::render_scene(test::kSmallAngio, tilted).image;
+  const Image flat = test::render_scene(test::kSmallAngio, base).image;
+  const Image tilt = test::render_scene(test::kSmallAngio, tilted).image;
   EXPECT_TRUE(test::all_finite(tilt));
   EXPECT_GT(test::rmse(flat, tilt), 0.01) << "the tilt changes which parts are blurred";
 }

@@ -43,8 +43,10 @@ TEST(Rocking, CameraTurnsAboutTheFocusPoint) {
     EXPECT_LT(length(f2 - f), 1e-3f) << "the focus point stays where it was, axis " << axis;
     EXPECT_NEAR(length(after.position - f), L, 1e-3f);
     const float turn = std::acos(std::clamp(dot(before.forward, after.forward), -1.f, 1.f)) * 180.f / 3.14159265f;
-    if (axis == 1) EXPECT_NEAR(turn, 4.f, 1e-2f);  // pitch turns the view axis by the angle itself
-    else EXPECT_NEAR(turn, 2.f * std::asin(std::cos(15.f * 3.14159265f / 180.f) * std::sin(2.f * 3.14159265f / 180.f)) * 180.f / 3.14159265f, 1e-2f);
+    // Pitch turns the view axis by the angle itself; yaw turns it about the head axis, at 15 degrees elevation.
+    const float rad = 3.14159265f / 180.f;
+    const float yaw_turn = 2.f * std::asin(std::cos(15.f * rad) * std::sin(2.f * rad)) / rad;
+    EXPECT_NEAR(turn, axis == 1 ? 4.f : yaw_turn, 1e-2f);
   }
   CameraSpec spec;
   spec.target = Vec3{1, 2, 3};

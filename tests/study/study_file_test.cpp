@@ -208,3 +208,26 @@ TEST(ScreenDistance, UsesTheShorterSide) {
 
 }  // namespace
 }  // namespace fdvr::study
+
+namespace fdvr::study {
+namespace {
+
+// Interactive cases may rock the view (motion parallax); the key round-trips, and a still case refuses it.
+TEST(StudyFile, InteractiveCasesCanRock) {
+  const std::string rocking =
+      replaced(kMinimal, "abnormal = true", "abnormal = true\ntrial = \"interactive\"\nrocking = true");
+  const Study s = parse_study(rocking, "x.toml");
+  ASSERT_EQ(s.cases.size(), 1u);
+  EXPECT_TRUE(s.cases[0].rocking);
+  EXPECT_TRUE(parse_study(to_toml(s), "again.toml").cases[0].rocking);
+  EXPECT_FALSE(parse_study(kMinimal, "x.toml").cases[0].rocking);
+  EXPECT_THAT(error_of(replaced(kMinimal, "abnormal = true", "abnormal = true\nrocking = true")),
+              HasSubstr("'rocking'"));
+  // The case's scene takes the tilted plane of focus like any scene.
+  const Study t = parse_study(
+      replaced(kMinimal, "[case.scene.volume]", "[case.scene.lens]\ntilt_x_deg = 20\n[case.scene.volume]"), "x.toml");
+  EXPECT_NE(t.cases[0].scene_toml.find("tilt_x_deg"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fdvr::study
