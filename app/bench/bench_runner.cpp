@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "app/scene/scene_build.h"
+#include "kernels/focal_plane.h"
 #include "kernels/lens.h"
 #include "kernels/renderer.h"
 #include "metrics.h"
@@ -43,17 +44,22 @@ void apply_window(RenderParams& p, ImageSize win) {
 }
 
 void blur_levels_at_faces(const RenderParams& p, const Volume& v, int& n_near, int& n_far) {
-  float dmin = 3e38f, dmax = -3e38f;
+  float dmin = 3e38f, dmax = -3e38f, kmin = 1.f, kmax = 1.f;
   for (int c = 0; c < 8; ++c) {
     Vec3 idx{c & 1 ? float(v.dims.x) - 0.5f : -0.5f, c & 2 ? float(v.dims.y) - 0.5f : -0.5f,
              c & 4 ? float(v.dims.z) - 0.5f : -0.5f};
-    float d = dot(v.index_to_patient.point(idx) - p.camera.position, p.camera.forward);
-    dmin = std::min(dmin, d);
-    dmax = std::max(dmax, d);
+    const Vec3 r = v.index_to_patient.point(idx) - p.camera.position;
+    float d = dot(r, p.camera.forward);
+    // A tilted plane of focus: the corner is seen along its own ray, with that ray's depth scale k.
+    const float k = d > 0.f ? 1.f - dot(r, p.camera.right) / d * p.lens.tilt_slope_y -
+                                  dot(r, p.camera.up) / d * p.lens.tilt_slope_x
+                            : 1.f;
+    if (d < dmin) dmin = d, kmin = k;
+    if (d > dmax) dmax = d, kmax = k;
   }
   bool dof = select_variant(p).dof;
-  n_near = dof ? dof_blur_level(p.lens, dmin) : 1;
-  n_far = dof ? dof_blur_level(p.lens, dmax) : 1;
+  n_near = dof ? dof_blur_level(p.lens, dmin, kmin) : 1;
+  n_far = dof ? dof_blur_level(p.lens, dmax, kmax) : 1;
 }
 
 double time_frames(Renderer& r, RenderParams p, int frames) {

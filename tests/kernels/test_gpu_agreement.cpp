@@ -67,6 +67,17 @@ TEST(CpuVsCuda, FullFocusAndEveryBlurMode) {
                kMaxToleranceFbcc);
 }
 
+// The tilted plane of focus is one more number per ray (kernels/focal_plane.h): both backends must agree on it.
+TEST(CpuVsCuda, TiltedPlaneOfFocus) {
+  if (std::string why = cuda_missing(); !why.empty()) GTEST_SKIP() << why;
+  for (const char* m : {"stochastic", "full-kernel"}) {
+    const std::string name = std::string("tilted ") + m;
+    expect_agree(name.c_str(), test::kSmallAngio,
+                 {"quality.width=96", "quality.height=96", std::string("effects.dof=\"") + m + "\"",
+                  "lens.tilt_x_deg=35", "lens.tilt_y_deg=-25", "lens.half_range_mm=5"});
+  }
+}
+
 TEST(CpuVsCuda, ProgressiveFramesAgree) {
   if (std::string why = cuda_missing(); !why.empty()) GTEST_SKIP() << why;
   std::vector<std::string> o = {"quality.width=96", "quality.height=96", "effects.dof=\"stochastic\""};
