@@ -89,6 +89,7 @@ void Hud::draw(const HudModel& m, int w, int h, double dt_s) {
   ImGui::Text("Focus %.1f mm%s%s", m.focus_mm, m.focus_locked ? "  [LOCK]" : "", m.sweeping ? "  [SWEEP]" : "");
   ImGui::Text("Aperture %.1f mm", m.aperture_mm);
   ImGui::Text("Band +/-%.1f mm", m.half_range_mm);
+  if (m.tilt_x_deg != 0 || m.tilt_y_deg != 0) ImGui::Text("Tilt %.1f / %.1f deg", m.tilt_x_deg, m.tilt_y_deg);
   const float em = ImGui::GetFontSize();
   depth_gauge(m, em * 11.f, em * 0.9f);
   ImGui::Separator();

@@ -22,6 +22,7 @@ struct HudDevice {
 
 struct HudModel {
   double focus_mm = 0, aperture_mm = 0, half_range_mm = 0;
+  double tilt_x_deg = 0, tilt_y_deg = 0;  // tilted plane of focus; shown when either is non-zero
   double depth_near_mm = 0, depth_far_mm = 1;  // the volume's depth range in the current view
   bool focus_locked = false, sweeping = false;
   double yaw = 0, pitch = 0, roll = 0, zoom = 0;

@@ -518,6 +518,8 @@ HudModel Kiosk::hud_model() const {
   m.focus_mm = controls_.value("focus_distance");
   m.aperture_mm = controls_.value("aperture");
   m.half_range_mm = controls_.value("focus_half_range");
+  m.tilt_x_deg = controls_.value("focus.tilt_x");
+  m.tilt_y_deg = controls_.value("focus.tilt_y");
   const DepthRange dr = volume_depth_range(params_.camera, volume_);
   m.depth_near_mm = dr.near_mm;
   m.depth_far_mm = dr.far_mm;
