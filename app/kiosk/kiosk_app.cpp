@@ -154,12 +154,9 @@ class Kiosk {
   KeyboardMouse keyboard_;
   FocusSweep sweep_;
   FocusAlong along_;
-  RockCache rock_cache_;           // rocking: the converged poses (rocking.h)
-  bool rocking_ = false, study_rock_started_ = false;
-  int rock_refined_ = 0, rock_shown_ = -1;
-  long rock_presented_ = 0;        // playback frames presented since the rock started
+  RockPlayer rock_;                // rocking: the converged poses and their playback (rocking.h)
+  bool study_rock_started_ = false;
   SampleWindow rock_present_ms_;   // playback: upload of the kept frame, draw, HUD and present
-  std::int64_t rock_start_ns_ = 0;
   ScriptPlayer script_, demo_;
   bool demo_active_ = false;
   std::unique_ptr<AdaptiveQuality> quality_;
@@ -178,7 +175,7 @@ class Kiosk {
   bool hud_visible_ = true;
   std::int64_t last_change_ns_ = 0, last_user_ns_ = 0, oldest_unpresented_ns_ = 0;
   int accumulated_ = 0;
-  bool converged_ = false, pick_pending_ = false, along_pending_ = false;
+  bool converged_ = false, pick_pending_ = false;
   int snapshots_pending_ = 0, snapshot_count_ = 0;
   long frames_ = 0;
   QualityLevel level_;
@@ -246,7 +243,7 @@ void Kiosk::act(const std::string& a, const ControlEvent& e) {
   if (a == "focus.pick") {
     pick_pending_ = true;
   } else if (a == "focus.along") {
-    along_pending_ = true;
+    focus_along(e.time_ns);  // now, not deferred: two picks in one batch each need the pointer of their own time
   } else if (a == "snapshot") {
     // A converged view is saved as it is now (before any later event of the same batch changes it); a
     // moving one once it has converged.
@@ -279,7 +276,7 @@ void Kiosk::act(const std::string& a, const ControlEvent& e) {
 void Kiosk::handle(const ControlEvent& e, bool from_user) {
   if (from_user) {
     last_user_ns_ = e.time_ns;
-    if (rocking_ && stops_rocking(e.control)) controls_.set("camera.rock", 0);  // any input stops the rock
+    if (rock_.active() && stops_rocking(e.control)) controls_.set("camera.rock", 0);  // any input stops the rock
     if (demo_active_) {  // any input returns control at once
       demo_active_ = false;
       spdlog::info("demo mode ended by {}", e.source);
@@ -310,7 +307,7 @@ void Kiosk::handle(const ControlEvent& e, bool from_user) {
   if (out.changed || !out.action.empty()) {
     if (oldest_unpresented_ns_ == 0) oldest_unpresented_ns_ = e.time_ns;
   }
-  if (out.changed && out.control != "camera.rock") rock_cache_.drop();  // the poses no longer show the view
+  if (out.changed && out.control != "camera.rock") rock_.drop();  // the poses no longer show the view
   if (out.changed || out.action == "reset" || out.action == "preset.next") {
     last_change_ns_ = std::max(last_change_ns_, e.time_ns);
     accumulated_ = 0;
@@ -424,7 +421,7 @@ void Kiosk::focus_along(std::int64_t now) {
       last_change_ns_ = now;
       accumulated_ = 0;
       converged_ = false;
-      rock_cache_.drop();
+      rock_.drop();
       if (saver_) saver_->changed(now);
     }
   }
@@ -434,81 +431,64 @@ void Kiosk::focus_along(std::int64_t now) {
 }
 
 void Kiosk::set_rocking(bool on, std::int64_t now) {
-  if (on == rocking_) return;
-  rocking_ = on;
-  rock_cache_.reset(0, 0, 0);  // frees the frames when stopping; sized on the first step when starting
-  rock_refined_ = 0;
-  rock_shown_ = -1;
-  rock_presented_ = 0;
-  rock_start_ns_ = now;
+  if (on == rock_.active()) return;
   if (on) {
+    rock_.start(now);
     sweep_.stop();  // a sweeping focus would drop the poses at every frame
     controls_.set("focus.sweep", 0);
   } else {
+    rock_.stop();
     accumulated_ = 0;  // the screen shows a rocked pose: render the still view again
     converged_ = false;
   }
   spdlog::info("rocking {}", on ? "started" : "stopped");
 }
 
-// One step of the rock: render one refinement frame of the next missing pose (at full resolution and step,
-// not presented), or, once all K are converged, show the pose due now.
+// One step of the rock (RockPlayer::step): the kiosk's renderer, presenter and display behind RockHost.
 void Kiosk::rock_step(std::int64_t now) {
-  const RockSettings rs = rock_settings(controls_, cfg_.rock);
   const int w = display_->width(), h = display_->height();
-  if (!rock_cache_.matches(rs.poses, w, h)) rock_cache_.reset(rs.poses, w, h);
-  if (const int pose = rock_cache_.next_missing(); pose >= 0) {
-    Scene scene = view_->scene_for(controls_, w, h);
-    rock_camera(scene.camera, scene.lens.focus_mm ? *scene.lens.focus_mm : view_->start_distance_mm(),
-                rock_angle_deg(rs, pose), rs.axis);
+  std::int64_t shown_at = 0;
+  RockHost host;
+  host.scene = [&](int sw, int sh) { return view_->scene_for(controls_, sw, sh); };
+  host.render = [&](const Scene& scene, std::uint32_t frame, bool accumulate) {
     RenderParams p = build_render_params(scene, volume_);
     ensure_transfer(scene);
-    p.frame = uint32_t(rock_refined_);
-    render_ms_ = renderer_->render(p, rock_refined_ > 0);
-    const int refine = std::max(cfg_.refine_frames, scene.quality.frames);
-    if (++rock_refined_ >= refine) {
-      Image img;
-      renderer_->read_image(img);
-      rock_cache_.store(pose, img);
-      rock_refined_ = 0;
-      if (hud_visible_) {  // the still view stays on screen; the HUD tells how far the poses are
-        presenter_->draw(display_->framebuffer(), w, h);
-        hud_->draw(hud_model(), w, h, 1.0 / 60);
-        display_->present();
-      }
-      if (rock_cache_.complete()) {
-        rock_start_ns_ = now_ns();  // playback starts at pose 0
-        spdlog::info("rocking: {} poses converged, {:.1f} MB", rs.poses, double(rock_cache_.bytes()) / 1e6);
-      }
+    p.frame = frame;
+    render_ms_ = renderer_->render(p, accumulate);
+  };
+  host.read_image = [&](Image& out) { renderer_->read_image(out); };
+  host.progress = [&](int ready, int poses) {
+    if (ready == poses) spdlog::info("rocking: {} poses converged, {:.1f} MB", poses, double(rock_.cache().bytes()) / 1e6);
+    if (!hud_visible_) return;  // the still view stays on screen; the HUD tells how far the poses are
+    presenter_->draw(display_->framebuffer(), w, h);
+    hud_->draw(hud_model(), w, h, 1.0 / 60);
+    display_->present();
+  };
+  host.wait = [&](double s) { display_->wait_events(std::max(1e-3, std::min(s, cfg_.wait_timeout_ms * 1e-3))); };
+  host.show = [&](const std::uint8_t* rgba, int sw, int sh) {
+    const std::int64_t t0 = now_ns();
+    presenter_->upload_rgba8(rgba, sw, sh);
+    presenter_->draw(display_->framebuffer(), sw, sh);
+    if (hud_visible_) hud_->draw(hud_model(), sw, sh, last_frame_ns_ ? double(now - last_frame_ns_) * 1e-9 : 1.0 / 60);
+    display_->present();
+    shown_at = now_ns();
+    rock_present_ms_.add(double(shown_at - t0) * 1e-6);
+    if (!opt_.frames_out_dir.empty()) {
+      Image img(sw, sh);
+      for (size_t i = 0; i < img.pixels.size(); ++i)
+        img.pixels[i] = {rgba[i * 4] / 255.f, rgba[i * 4 + 1] / 255.f, rgba[i * 4 + 2] / 255.f, 1.f};
+      char name[64];
+      std::snprintf(name, sizeof name, "/frame_%05ld.png", frames_);
+      write_image(img, opt_.frames_out_dir + name);
     }
-    return;
-  }
-  const int pose = rock_pose_at(rs, double(now - rock_start_ns_) * 1e-9);
-  if (pose == rock_shown_) {  // the screen already shows it: look again in a quarter of a pose's time
-    display_->wait_events(std::max(1e-3, std::min(0.25 * rs.period_s / (2.0 * rs.poses), cfg_.wait_timeout_ms * 1e-3)));
-    return;
-  }
-  const std::int64_t t0 = now_ns();
-  presenter_->upload_rgba8(rock_cache_.frame(pose).data(), w, h);
-  presenter_->draw(display_->framebuffer(), w, h);
-  if (hud_visible_) hud_->draw(hud_model(), w, h, last_frame_ns_ ? double(now - last_frame_ns_) * 1e-9 : 1.0 / 60);
-  display_->present();
-  rock_shown_ = pose;
-  ++rock_presented_;
-  if (!opt_.frames_out_dir.empty()) {
-    Image img(w, h);
-    const std::vector<std::uint8_t>& px = rock_cache_.frame(pose);
-    for (size_t i = 0; i < img.pixels.size(); ++i)
-      img.pixels[i] = {px[i * 4] / 255.f, px[i * 4 + 1] / 255.f, px[i * 4 + 2] / 255.f, 1.f};
-    char name[64];
-    std::snprintf(name, sizeof name, "/frame_%05ld.png", frames_);
-    write_image(img, opt_.frames_out_dir + name);
-  }
-  const std::int64_t presented = now_ns();
-  rock_present_ms_.add(double(presented - t0) * 1e-6);
-  frame_ms_ = last_frame_ns_ ? double(presented - last_frame_ns_) * 1e-6 : 0.0;
+  };
+  const Scene now_scene = view_->scene_for(controls_, w, h);
+  const float focus = now_scene.lens.focus_mm ? *now_scene.lens.focus_mm : view_->start_distance_mm();
+  const int refine = std::max(cfg_.refine_frames, now_scene.quality.frames);
+  if (!rock_.step(host, rock_settings(controls_, cfg_.rock), focus, refine, w, h, now)) return;
+  frame_ms_ = last_frame_ns_ ? double(shown_at - last_frame_ns_) * 1e-6 : 0.0;
   if (last_frame_ns_) frame_times_ms_.add(frame_ms_);
-  last_frame_ns_ = presented;
+  last_frame_ns_ = shown_at;
   ++frames_;
 }
 
@@ -556,10 +536,11 @@ HudModel Kiosk::hud_model() const {
   m.image_h = params_.camera.height;
   const int refine = std::max(cfg_.refine_frames, view_->base().quality.frames);
   char st[96];
-  if (rocking_ && !rock_cache_.complete())
-    std::snprintf(st, sizeof st, "rocking: converging pose %d/%d", rock_cache_.ready() + 1, int(cfg_.rock.poses));
-  else if (rocking_)
-    std::snprintf(st, sizeof st, "rocking, %d poses, %.0f MB", int(cfg_.rock.poses), double(rock_cache_.bytes()) / 1e6);
+  const RockCache& rc = rock_.cache();
+  if (rock_.active() && !rc.complete())
+    std::snprintf(st, sizeof st, "rocking: converging pose %d/%d", rc.ready() + 1, int(cfg_.rock.poses));
+  else if (rock_.active())
+    std::snprintf(st, sizeof st, "rocking, %d poses, %.0f MB", int(cfg_.rock.poses), double(rc.bytes()) / 1e6);
   else if (sweep_.running() || accumulated_ == 0) std::snprintf(st, sizeof st, "moving");
   else if (accumulated_ < refine) std::snprintf(st, sizeof st, "refining %d/%d", accumulated_, refine);
   else std::snprintf(st, sizeof st, "converged %d, idle", accumulated_);
@@ -590,8 +571,8 @@ void Kiosk::dump_state() const {
   j["image"] = {params_.camera.width, params_.camera.height};
   j["latency_ms"] = stats(latencies_ms_);
   j["snapshots"] = snapshot_count_;
-  j["rocking"] = {{"active", rocking_}, {"poses", rock_cache_.ready()}, {"complete", rock_cache_.complete()},
-                  {"bytes", rock_cache_.bytes()}, {"presented", rock_presented_},
+  j["rocking"] = {{"active", rock_.active()}, {"poses", rock_.cache().ready()}, {"complete", rock_.cache().complete()},
+                  {"bytes", rock_.cache().bytes()}, {"presented", rock_.presented()},
                   {"present_ms", stats(rock_present_ms_)}};
   // The C heap as glibc sees it: with the resident size this tells live growth (a leak, a growing container)
   // from fragmentation (the soak's memory report).
@@ -785,12 +766,8 @@ int Kiosk::run() {
       }
     }
 #endif
-    if (along_pending_) {
-      along_pending_ = false;
-      focus_along(now);
-    }
     // Rocking: on the control, or by itself after the configured idle time; any input stops it (handle()).
-    if (cfg_.rock.after_idle_s > 0 && !rocking_ && now - last_user_ns_ > std::int64_t(cfg_.rock.after_idle_s * 1e9))
+    if (cfg_.rock.after_idle_s > 0 && !rock_.active() && now - last_user_ns_ > std::int64_t(cfg_.rock.after_idle_s * 1e9))
       controls_.set("camera.rock", 1);
     set_rocking(controls_.value("camera.rock") != 0, now);
     // A snapshot of a converged view is the image already rendered: no extra frame (which would add a sample).
@@ -807,7 +784,7 @@ int Kiosk::run() {
       display_->present();
     }
 #endif
-    if (rocking_) {
+    if (rock_.active()) {
       rock_step(now);
       if (opt_.max_frames > 0 && frames_ >= opt_.max_frames) break;
     } else if (idle) {

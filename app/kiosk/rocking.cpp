@@ -45,6 +45,52 @@ std::size_t RockCache::bytes() const {
   return n;
 }
 
+void RockPlayer::start(std::int64_t now_ns) {
+  active_ = true;
+  cache_.reset(0, 0, 0);  // sized by the first step
+  refined_ = 0;
+  shown_ = -1;
+  presented_ = 0;
+  start_ns_ = now_ns;
+}
+
+void RockPlayer::stop() {
+  active_ = false;
+  cache_.reset(0, 0, 0);
+  refined_ = 0;
+  shown_ = -1;
+}
+
+bool RockPlayer::step(const RockHost& host, const RockSettings& s, float focus_mm, int refine, int w, int h,
+                      std::int64_t now_ns) {
+  if (!active_) return false;
+  if (!cache_.matches(s.poses, w, h)) cache_.reset(s.poses, w, h), refined_ = 0, shown_ = -1;
+  if (const int pose = cache_.next_missing(); pose >= 0) {
+    // Full quality: every pose at full resolution and step, converged like a still view.
+    Scene scene = host.scene(w, h);
+    rock_camera(scene.camera, focus_mm, rock_angle_deg(s, pose), s.axis);
+    host.render(scene, std::uint32_t(refined_), refined_ > 0);
+    if (++refined_ >= std::max(1, refine)) {
+      Image img;
+      host.read_image(img);
+      cache_.store(pose, img);
+      refined_ = 0;
+      if (cache_.complete()) start_ns_ = now_ns;  // playback starts in the middle of the swing
+      if (host.progress) host.progress(cache_.ready(), s.poses);
+    }
+    return false;
+  }
+  const int pose = rock_pose_at(s, double(now_ns - start_ns_) * 1e-9);
+  if (pose == shown_) {  // the screen already shows it: look again in a quarter of a pose's time
+    if (host.wait) host.wait(0.25 * s.period_s / (2.0 * s.poses));
+    return false;
+  }
+  host.show(cache_.frame(pose).data(), w, h);
+  shown_ = pose;
+  ++presented_;
+  return true;
+}
+
 void configure_rock_controls(ControlRegistry& c, const RockSettings& d) {
   c.set_range("camera.rock_amplitude", 0.5, 15, d.amplitude_deg);
   c.set_range("camera.rock_period", 0.5, 20, d.period_s);

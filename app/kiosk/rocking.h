@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,40 @@ class RockCache {
  private:
   std::vector<std::vector<std::uint8_t>> frames_;
   int width_ = 0, height_ = 0;
+};
+
+// What the rock needs from the kiosk, as plain calls, so the player does not depend on how the loop is built.
+struct RockHost {
+  std::function<Scene(int width, int height)> scene;  // the view as the controls have it now, full size
+  // Renders progressive frame `frame` of `scene` (its TF current on the renderer), accumulating when asked.
+  std::function<void(const Scene& scene, std::uint32_t frame, bool accumulate)> render;
+  std::function<void(Image& out)> read_image;         // the renderer's accumulated image
+  std::function<void(const std::uint8_t* rgba, int width, int height)> show;  // upload, draw, HUD, present
+  std::function<void(int ready, int poses)> progress;  // a pose converged (the HUD may show it); optional
+  std::function<void(double seconds)> wait;             // block for input up to this long
+};
+
+// The rocking state machine: start/stop, the cache, filling it pose by pose, and playback by the swing's phase.
+class RockPlayer {
+ public:
+  void start(std::int64_t now_ns);
+  void stop();                       // frees the frames
+  bool active() const { return active_; }
+  void drop() { cache_.drop(), refined_ = 0, shown_ = -1; }  // any control changed: the poses are stale
+  // One step: one refinement frame of the next missing pose (not shown), or the pose due now (shown, or a
+  // short wait when the screen already shows it). Returns true when a frame was presented.
+  bool step(const RockHost& host, const RockSettings& s, float focus_mm, int refine_frames, int width, int height,
+            std::int64_t now_ns);
+  const RockCache& cache() const { return cache_; }
+  long presented() const { return presented_; }
+  int shown() const { return shown_; }  // the pose on screen, -1 none
+
+ private:
+  RockCache cache_;
+  bool active_ = false;
+  int refined_ = 0, shown_ = -1;
+  long presented_ = 0;
+  std::int64_t start_ns_ = 0;
 };
 
 // Reads the [rocking] defaults into the rocking controls (camera.rock_amplitude, _period, _axis).

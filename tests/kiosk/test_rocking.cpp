@@ -119,6 +119,58 @@ TEST(Rocking, AnyInputButTheRockingControlsStopsIt) {
   EXPECT_TRUE(c.apply({"focus.tilt_y", ControlChange::Relative, 5, 2, "t"}).ignored);
 }
 
+// The player against a stand-in host that records what it is asked: each pose is rendered from its own rocked
+// camera over `refine` frames (the first not accumulating), kept, and then shown by the swing's phase.
+TEST(Rocking, PlayerFillsThePosesThenPlaysThemByPhase) {
+  Scene base;
+  base.camera.target = Vec3{0, 0, 0};
+  base.camera.distance_mm = 500;
+  base.camera.yaw_deg = 10;
+  RockSettings s;
+  s.poses = 5;
+  s.amplitude_deg = 4;
+  s.period_s = 2;
+  float last_yaw = 0;
+  int renders = 0, fresh = 0;
+  std::vector<int> shown;
+  RockHost host;
+  host.scene = [&](int, int) { return base; };
+  host.render = [&](const Scene& sc, std::uint32_t frame, bool accumulate) {
+    last_yaw = sc.camera.yaw_deg;
+    ++renders;
+    fresh += !accumulate;
+    EXPECT_EQ(accumulate, frame > 0);
+  };
+  host.read_image = [&](Image& out) {  // the image says which yaw it was rendered from
+    out = Image(8, 4);
+    for (Vec4& p : out.pixels) p = {(last_yaw - 10.f + 5.f) / 10.f, 0, 0, 1};
+  };
+  host.show = [&](const std::uint8_t* rgba, int, int) { shown.push_back(rgba[0]); };
+  RockPlayer player;
+  player.start(0);
+  const std::int64_t s_ns = 1000000000;
+  int steps = 0;
+  while (!player.cache().complete() && steps < 100) player.step(host, s, 500.f, 3, 8, 4, s_ns * 0), ++steps;
+  EXPECT_EQ(renders, 15);
+  EXPECT_EQ(fresh, 5) << "one fresh start per pose";
+  for (int k = 0; k < 5; ++k)
+    EXPECT_EQ(player.cache().frame(k)[0], to_u8(float((rock_angle_deg(s, k) + 5.0) / 10.0))) << "pose " << k;
+  // Playback: the middle pose at the start, the swing's end a quarter period later.
+  EXPECT_TRUE(player.step(host, s, 500.f, 3, 8, 4, 0));
+  EXPECT_FALSE(player.step(host, s, 500.f, 3, 8, 4, s_ns / 100)) << "the same pose is not presented twice";
+  EXPECT_TRUE(player.step(host, s, 500.f, 3, 8, 4, s_ns / 2));
+  ASSERT_EQ(shown.size(), 2u);
+  EXPECT_EQ(shown[0], player.cache().frame(2)[0]);
+  EXPECT_EQ(shown[1], player.cache().frame(4)[0]);
+  player.drop();  // a control changed: the poses are rendered again
+  EXPECT_EQ(player.cache().ready(), 0);
+  player.step(host, s, 500.f, 3, 8, 4, s_ns);
+  EXPECT_EQ(renders, 16);
+  player.stop();
+  EXPECT_EQ(player.cache().bytes(), 0u);
+  EXPECT_FALSE(player.step(host, s, 500.f, 3, 8, 4, s_ns));
+}
+
 bool same_pixels(const Image& a, const Image& b) {
   if (a.width != b.width || a.height != b.height) return false;
   for (size_t i = 0; i < a.pixels.size(); ++i)
