@@ -7,6 +7,7 @@
 #include "common.h"
 #include "empty_space.h"
 #include "fbcc.h"
+#include "focal_plane.h"
 #include "lens.h"
 #include "permutation.h"
 #include "render_params.h"
@@ -168,6 +169,7 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
                       const SamplingTables& tabs, const SkipGridView& skip, int px, int py, RayCounters& cnt) {
   constexpr bool kBlur = K != KernelSampling::None;
   Ray ray = setup_ray(p, px, py, kBlur && Dof);
+  const float focus_k = focus_depth_scale(p.lens, p.camera, px, py);  // this ray's tilted focus (focal_plane.h)
   Vec4 acc{0.f, 0.f, 0.f, 0.f};
   uint32_t pixel = uint32_t(py) * uint32_t(p.camera.width) + uint32_t(px);
   if (ray.t1 > ray.t0) {
@@ -234,7 +236,7 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
       // DoF alone knows the blur level from the depth before fetching anything.
       constexpr bool kDepthOnly = kBlur && Dof && !Tfbb;
       int n_depth = 1;
-      if constexpr (kBlur && Dof) n_depth = dof_blur_level(p.lens, t * ray.cos_theta);
+      if constexpr (kBlur && Dof) n_depth = dof_blur_level(p.lens, t * ray.cos_theta, focus_k);
       // The centre's own segment: clipped to the unwidened interval on DoF rays (see in_t0 above).
       float ca = ta, cb = tb;
       if constexpr (kBlur && Dof) {
@@ -255,7 +257,7 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
           const float t_exit = brick_exit(x, ray.origin_i, ray.dir_i, t);
           int reach = 0;
           if constexpr (kBlur && Dof)
-            reach = dof_reach_bricks(n_depth, dof_blur_level(p.lens, t_exit * ray.cos_theta), t_exit * ray.cos_theta,
+            reach = dof_reach_bricks(n_depth, dof_blur_level(p.lens, t_exit * ray.cos_theta, focus_k), t_exit * ray.cos_theta,
                                      axis_reach);
           if (d > reach) {
             float t_jump = t_exit;
@@ -265,7 +267,7 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
               if constexpr (kBlur && Dof) {
                 // The reach may be larger at the far end of the longer jump: shrink k to what holds there too (a
                 // shorter jump's reach is at most the larger of the two ends already checked).
-                const int reach_far = dof_reach_bricks(n_depth, dof_blur_level(p.lens, t_far * ray.cos_theta),
+                const int reach_far = dof_reach_bricks(n_depth, dof_blur_level(p.lens, t_far * ray.cos_theta, focus_k),
                                                        t_far * ray.cos_theta, axis_reach);
                 const int k_far = d - 1 - reach_far;
                 if (k_far < k) {

@@ -18,12 +18,7 @@ RenderedFrame FrameRenderer::render(const FrameRequest& req, const QualityLevel&
   RenderedFrame f;
   f.params = build_render_params(req.scene, volume);
   int accumulated = req.accumulated;
-  if (req.table_key != table_key_) {
-    table_ = build_transfer_table(req.scene, volume);
-    renderer_->set_transfer(table_);
-    table_key_ = req.table_key;
-    accumulated = 0;
-  }
+  if (ensure_table(req.table_key, req.scene, volume)) accumulated = 0;
   f.params.step_mm *= level.step_factor;
   const bool accumulate = !req.moving && accumulated > 0;
   f.params.frame = req.moving ? uint32_t(req.frame_index) : uint32_t(accumulated);
@@ -35,6 +30,14 @@ RenderedFrame FrameRenderer::render(const FrameRequest& req, const QualityLevel&
   // Zero-copy on the CUDA backend (device frame -> GL texture), else read_image + upload: frame_transfer.h.
   f.transfer_ms = transfer_->transfer(*renderer_, presenter, f.params.camera.width, f.params.camera.height);
   return f;
+}
+
+bool FrameRenderer::ensure_table(const std::string& key, const Scene& scene, const Volume& volume) {
+  if (key == table_key_) return false;
+  table_ = build_transfer_table(scene, volume);
+  renderer_->set_transfer(table_);
+  table_key_ = key;
+  return true;
 }
 
 const TransferTable& FrameRenderer::table_for(const Scene& scene, const Volume& volume) {

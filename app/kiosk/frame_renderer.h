@@ -43,6 +43,8 @@ class FrameRenderer {
   QualityLevel level(bool moving) const { return moving ? quality_.level() : QualityLevel{}; }
   RenderedFrame render(const FrameRequest& request, const QualityLevel& level, const Volume& volume,
                        GlPresenter& presenter);
+  // The TF table for `key` (FrameRequest::table_key) on the renderer, re-baked when the key changed; true then.
+  bool ensure_table(const std::string& key, const Scene& scene, const Volume& volume);
   // The TF table for a pick on the current view: the cached one, built if none was yet.
   const TransferTable& table_for(const Scene& scene, const Volume& volume);
 

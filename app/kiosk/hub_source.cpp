@@ -30,7 +30,8 @@ class HubSource : public ControlSource {
 
   void hud_devices(std::vector<HudDevice>& out) const override {
     for (const DeviceStatus& d : hub_.device_status())
-      out.push_back({d.name, std::string(to_string(d.state)) + " - " + d.bindings});
+      out.push_back({d.name, std::string(to_string(d.state)) + " - " + d.bindings +
+                                 (d.layer.empty() ? "" : ", " + d.layer + " mode")});
   }
 
  private:

@@ -26,6 +26,7 @@
 #include "platform/os/service.h"
 #include "platform_report.h"
 #include "present_stage.h"
+#include "rocking.h"
 #include "sample_window.h"
 #include "script.h"
 #include "state_file.h"
@@ -85,6 +86,9 @@ class Kiosk {
   void handle(const ControlEvent& e, bool from_user);
   void act(const std::string& action, const ControlEvent& e);
   void pick_focus(std::int64_t now);
+  void focus_along(std::int64_t now);
+  void set_rocking(bool on, std::int64_t now);
+  void rock_step(std::int64_t now);
   void render_frame(std::int64_t now);
   void after_present();
   void reload_config();
@@ -118,6 +122,11 @@ class Kiosk {
   std::unique_ptr<FrameRenderer> renderer_;
   std::unique_ptr<PresentStage> present_;
   std::unique_ptr<KioskMode> mode_;  // --study: the case scenes, locked controls, the study screens
+  FocusAlong along_;               // "focus along": the first of its two points (focus_tools.h)
+  RockPlayer rock_;                // rocking: the converged poses and their playback (rocking.h)
+  bool mode_rock_started_ = false;
+  std::int64_t last_user_ns_ = 0;  // the last input a person gave (the idle rock starts after a while without)  // the mode's scene asked for rocking and got it
+  SampleWindow rock_present_ms_;   // playback: upload of the kept frame, draw, HUD and present
   InputPump input_;  // the renderer works on its worker while the display's input is read (and stamped) here
   std::unique_ptr<StateSaver> saver_;
   // Control sources, polled in this order each loop.
@@ -165,6 +174,7 @@ void Kiosk::start_mode() {
   mode_ = make_study_mode(so);
   cfg_.state_file.clear();  // every case starts from its own view
   cfg_.demo_after_min = 0;
+  cfg_.rock.after_idle_s = 0;  // a case rocks only when its study file says so
 }
 
 void Kiosk::load_scene() {
@@ -186,6 +196,8 @@ void Kiosk::load_scene() {
                          !scene.lens.focus_mm;  // the first run focuses on the stenosis
   const KioskMode::ImageRegion ir = image_region();
   view_.load(scene, volume_, ir.w, ir.h, first_run ? &stenosis : nullptr);
+  configure_rock_controls(view_.controls(), cfg_.rock);
+  set_rocking(false, 0);
   renderer_->set_volume(volume_);
   spdlog::info("scene {}: volume {} ({}x{}x{}), {} materials", scene.origin, volume_.source, volume_.dims.x,
                volume_.dims.y, volume_.dims.z, scene.tf.materials.size());
@@ -212,6 +224,8 @@ void Kiosk::write_pending_snapshots() {
 void Kiosk::act(const std::string& a, const ControlEvent& e) {
   if (a == "focus.pick") {
     pick_pending_ = true;
+  } else if (a == "focus.along") {
+    focus_along(e.time_ns);  // now, not deferred: two picks in one batch each need the pointer of their own time
   } else if (a == "snapshot") {
     // A converged view is saved as it is now (before any later event of the same batch changes it); a
     // moving one once it has converged.
@@ -231,6 +245,8 @@ void Kiosk::act(const std::string& a, const ControlEvent& e) {
 
 void Kiosk::handle(const ControlEvent& e, bool from_user) {
   if (from_user && demo_) demo_->user_input(e);  // any input returns control at once
+  if (from_user) last_user_ns_ = std::max(last_user_ns_, e.time_ns);
+  if (from_user && rock_.active() && stops_rocking(e.control)) view_.controls().set("camera.rock", 0);  // stops it
   if (mode_ && mode_->intercept(e)) return;      // the mode's controls, or a control locked in this trial
   ControlRegistry& controls = view_.controls();
   const bool was_sweeping = controls.value("focus.sweep") != 0;
@@ -240,6 +256,7 @@ void Kiosk::handle(const ControlEvent& e, bool from_user) {
     return;
   }
   if (out.ignored) note("focus locked", e.time_ns, 1.5);
+  if (out.changed && out.control != "camera.rock") rock_.drop();  // the poses no longer show the view
   if (!out.action.empty()) act(out.action, e);
   // The band from the view as it is now (params_ has no camera before the first frame: a sweep started by
   // the first event, e.g. a pedal pressed at start, would otherwise get a zero band).
@@ -337,6 +354,102 @@ void Kiosk::recomposite() {
   presented_overlay_ = overlay_key(now_ns());
 }
 
+// "Focus along": a point under the pointer (or the study author's crosshair, or the screen centre); the second
+// one tilts the plane of focus through both.
+void Kiosk::focus_along(std::int64_t now) {
+  Scene s = current_scene();
+  RenderParams full = build_render_params(s, volume_);
+  const TransferTable& table = renderer_->table_for(s, volume_);
+  const KioskMode::ImageRegion ir = image_region();
+  KeyboardMouse& keys = keyboard_->keys();
+  float px = 0.5f * float(ir.w), py = 0.5f * float(ir.h);
+  if (keys.pick_at_pointer()) px = float(keys.pick_x() - ir.x), py = float(keys.pick_y() - ir.y);
+  keys.clear_pick();
+  double u = 0, v = 0;
+  if (mode_ && mode_->crosshair(&u, &v)) px = float(u * ir.w), py = float(v * ir.h);
+  const FocusAlong::Result r = along_.pick(full, volume_, table, px, py, float(cfg_.pick_threshold));
+  if (r.plane) {
+    ControlRegistry& c = view_.controls();
+    bool changed = c.set("focus_distance", r.fit.focus_mm);
+    changed = c.set("focus.tilt_x", r.fit.tilt_x_deg) || changed;
+    changed = c.set("focus.tilt_y", r.fit.tilt_y_deg) || changed;
+    if (changed) {
+      view_.mark_changed(now);
+      rock_.drop();
+    }
+  }
+  spdlog::info("{}", r.message);
+  note(r.message, now, 3);
+}
+
+void Kiosk::set_rocking(bool on, std::int64_t now) {
+  if (on == rock_.active()) return;
+  if (on) {
+    rock_.start(now);
+    if (view_.sweeping()) {  // a sweeping focus would drop the poses at every frame
+      view_.controls().set("focus.sweep", 0);
+      view_.sweep_toggled(true, DepthRange{}, cfg_.sweep_band_mm, cfg_.sweep_rate_hz, now);
+    }
+  } else {
+    rock_.stop();
+    view_.restart_refinement();  // the screen shows a rocked pose: render the still view again
+  }
+  spdlog::info("rocking {}", on ? "started" : "stopped");
+}
+
+// One step of the rock (RockPlayer::step): the kiosk's renderer and present stage behind RockHost.
+void Kiosk::rock_step(std::int64_t now) {
+  const KioskMode::ImageRegion ir = image_region();
+  const int w = ir.w, h = ir.h;
+  std::int64_t shown_at = 0;
+  auto compose = [&] {
+    HudModel m;
+    if (hud_visible_) m = hud_model(), m.refine_frames = refine_frames();
+    present_->compose({ir.x, ir.y, ir.w, ir.h}, hud_visible_ ? &m : nullptr,
+                      last_frame_ns_ ? double(now - last_frame_ns_) * 1e-9 : 1.0 / 60, [&] {
+                        if (mode_) mode_->draw(present_->width(), present_->height(), now_ns());
+                      });
+    present_->present();
+  };
+  RockHost host;
+  host.scene = [&](int sw, int sh) { return view_.view().scene_for(view_.controls(), sw, sh); };
+  host.render = [&](const Scene& scene, std::uint32_t frame, bool accumulate) {
+    RenderParams p = build_render_params(scene, volume_);
+    renderer_->ensure_table(view_.request(w, h, false, frames_).table_key, scene, volume_);
+    p.frame = frame;
+    render_ms_ = renderer_->renderer().render(p, accumulate);
+  };
+  host.read_image = [&](Image& out) { renderer_->renderer().read_image(out); };
+  host.progress = [&](int ready, int poses) {
+    if (ready == poses) spdlog::info("rocking: {} poses converged, {:.1f} MB", poses, double(rock_.cache().bytes()) / 1e6);
+    if (hud_visible_) compose();  // the still view stays on screen; the HUD tells how far the poses are
+  };
+  host.wait = [&](double s) { present_->display().wait_events(std::max(1e-3, std::min(s, cfg_.wait_timeout_ms * 1e-3))); };
+  host.show = [&](const std::uint8_t* rgba, int sw, int sh) {
+    const std::int64_t t0 = now_ns();
+    present_->presenter().upload_rgba8(rgba, sw, sh);
+    compose();
+    shown_at = now_ns();
+    rock_present_ms_.add(double(shown_at - t0) * 1e-6);
+    if (!opt_.frames_out_dir.empty()) {
+      Image img(sw, sh);
+      for (size_t i = 0; i < img.pixels.size(); ++i)
+        img.pixels[i] = {rgba[i * 4] / 255.f, rgba[i * 4 + 1] / 255.f, rgba[i * 4 + 2] / 255.f, 1.f};
+      char name[64];
+      std::snprintf(name, sizeof name, "/frame_%05ld.png", frames_);
+      write_image(img, opt_.frames_out_dir + name);
+    }
+  };
+  const Scene now_scene = current_scene();
+  const float focus = now_scene.lens.focus_mm ? *now_scene.lens.focus_mm : view_.view().start_distance_mm();
+  const int refine = std::max(cfg_.refine_frames, now_scene.quality.frames);
+  if (!rock_.step(host, rock_settings(view_.controls(), cfg_.rock), focus, refine, w, h, now)) return;
+  frame_ms_ = last_frame_ns_ ? double(shown_at - last_frame_ns_) * 1e-6 : 0.0;
+  if (last_frame_ns_) frame_times_ms_.add(frame_ms_);
+  last_frame_ns_ = shown_at;
+  ++frames_;
+}
+
 // Timings of a presented frame.
 void Kiosk::after_present() {
   const std::int64_t presented = now_ns();
@@ -356,6 +469,8 @@ HudModel Kiosk::hud_model() const {
   m.focus_mm = c.value("focus_distance");
   m.aperture_mm = c.value("aperture");
   m.half_range_mm = c.value("focus_half_range");
+  m.tilt_x_deg = c.value("focus.tilt_x");
+  m.tilt_y_deg = c.value("focus.tilt_y");
   const DepthRange dr = volume_depth_range(params_.camera, volume_);
   m.depth_near_mm = dr.near_mm;
   m.depth_far_mm = dr.far_mm;
@@ -387,7 +502,12 @@ HudModel Kiosk::hud_model() const {
   m.image_h = params_.camera.height;
   const int refine = refine_frames();
   char st[96];
-  if (view_.sweeping() || accumulated == 0) std::snprintf(st, sizeof st, "moving");
+  const RockCache& rc = rock_.cache();
+  if (rock_.active() && !rc.complete())
+    std::snprintf(st, sizeof st, "rocking: converging pose %d/%d", rc.ready() + 1, int(cfg_.rock.poses));
+  else if (rock_.active())
+    std::snprintf(st, sizeof st, "rocking, %d poses, %.0f MB", int(cfg_.rock.poses), double(rc.bytes()) / 1e6);
+  else if (view_.sweeping() || accumulated == 0) std::snprintf(st, sizeof st, "moving");
   else if (accumulated < refine) std::snprintf(st, sizeof st, "refining %d/%d", accumulated, refine);
   else std::snprintf(st, sizeof st, "converged %d, idle", accumulated);
   m.state = st;
@@ -418,6 +538,9 @@ void Kiosk::dump_state() const {
   j["image"] = {params_.camera.width, params_.camera.height};
   j["latency_ms"] = stats(latencies_ms_);
   j["snapshots"] = snapshot_count_;
+  j["rocking"] = {{"active", rock_.active()}, {"poses", rock_.cache().ready()}, {"complete", rock_.cache().complete()},
+                  {"bytes", rock_.cache().bytes()}, {"presented", rock_.presented()},
+                  {"present_ms", stats(rock_present_ms_)}};
   if (mode_) mode_->describe([&](const std::string& k, const std::string& v) { j["mode"][k] = v; });
   // The C heap as glibc sees it: with the resident size this tells live growth (a leak, a growing container)
   // from fragmentation (the soak's memory report).
@@ -432,6 +555,7 @@ void Kiosk::start_sources(std::int64_t start) {
       present_->display(),
       [this](const UiEvent& u) { return mode_ && mode_->on_ui_event(u, present_->width(), present_->height()); },
       [this](std::int64_t t) {
+        last_user_ns_ = std::max(last_user_ns_, t);
         if (demo_) demo_->user_activity(t);
       });
   keys->keys().set_pan_scale(2.0 * view_.view().radius_mm() / image_region().h);
@@ -509,6 +633,7 @@ int Kiosk::run() {
     }
   }
   const std::int64_t start = now_ns();
+  last_user_ns_ = start;
   start_sources(start);
   view_.restart_still(start, cfg_.settle_ms);  // the first frame is a still view
   bool ready_sent = false;
@@ -547,18 +672,32 @@ int Kiosk::run() {
       mode_->tick(now, view_.converged());
       mode_->observe(view_.controls(), now);
       if (mode_->screen_changed()) recomposite();  // "answer recorded" at once, before a slow load or frame
+      // A scene that asks for rocking (an interactive case with rocking = true) rocks once its image is shown.
+      if (mode_->wants_rocking() && !mode_rock_started_) {
+        mode_rock_started_ = true;
+        view_.controls().set("camera.rock", 1);
+      }
       if (mode_->take_scene_change()) {
+        mode_rock_started_ = false;
         load_scene();
         view_.restart_still(now, cfg_.settle_ms);
       }
     }
+    // Rocking: on the control, or by itself after the configured idle time; any input stops it (handle()).
+    if (cfg_.rock.after_idle_s > 0 && !rock_.active() && (!mode_ || mode_->allows_idle_rocking()) &&
+        now - last_user_ns_ > std::int64_t(cfg_.rock.after_idle_s * 1e9))
+      view_.controls().set("camera.rock", 1);
+    set_rocking(view_.controls().value("camera.rock") != 0, now);
     // A snapshot of a converged view is the image already rendered: no extra frame (which would add a sample).
     if (view_.converged()) write_pending_snapshots();
     // 3. Render and present, or idle.
     const bool idle = view_.converged() && snapshots_pending_ == 0 && !view_.sweeping();
     if (idle && mode_ && mode_->needs_redraw(now)) recomposite();  // the mode's screen changed, image frozen
     if (idle && overlay_key(now) != presented_overlay_) recomposite();  // HUD or message changed, view still
-    if (idle) {
+    if (rock_.active()) {
+      rock_step(now);
+      if (opt_.max_frames > 0 && frames_ >= opt_.max_frames) break;
+    } else if (idle) {
       if (auto_exit && script_->finished()) {
         exited_converged = true;
         break;

@@ -63,6 +63,16 @@ class KioskMode {
     (void)now_ns;
     return true;
   }
+  // Where "focus along" picks when the mode has its own pointer (the study author's crosshair, 0..1 of the
+  // image); false: the kiosk's pointer or the screen centre.
+  virtual bool crosshair(double* u, double* v) const {
+    (void)u, (void)v;
+    return false;
+  }
+  // The current scene asks for rocking once its image is shown (an interactive study case with rocking = true).
+  virtual bool wants_rocking() const { return false; }
+  // Whether the idle rock may start by itself (a study case rocks only when its file says so).
+  virtual bool allows_idle_rocking() const { return true; }
 
   // Lines for the state dump (--dump-state): the mode's own state.
   virtual void describe(std::function<void(const std::string& key, const std::string& value)> add) const {

@@ -1,6 +1,7 @@
 #include "study_kiosk_mode.h"
 
 #include <algorithm>
+#include <tuple>
 
 #include "study_mode.h"
 
@@ -10,7 +11,7 @@ namespace {
 
 class StudyKioskMode : public KioskMode {
  public:
-  explicit StudyKioskMode(const StudyLaunch& l) : study_(options(l)) {
+  explicit StudyKioskMode(const StudyLaunch& l) : study_(options(l)), author_(l.author) {
     study_.scene();  // a bad case scene is an error now, before the display opens
     study_.set_host({l.pick, l.current_scene});
   }
@@ -32,6 +33,13 @@ class StudyKioskMode : public KioskMode {
   }
   bool screen_changed() const override { return study_.screen_changed(); }
   bool settled(std::int64_t now) const override { return study_.settled(now); }
+  bool crosshair(double* u, double* v) const override {
+    if (!author_) return false;
+    std::tie(*u, *v) = study_.crosshair();
+    return true;
+  }
+  bool wants_rocking() const override { return study_.case_rocking(); }
+  bool allows_idle_rocking() const override { return false; }
 
  private:
   static StudyModeOptions options(const StudyLaunch& l) {
@@ -46,6 +54,7 @@ class StudyKioskMode : public KioskMode {
     return so;
   }
   StudyMode study_;
+  bool author_;
 };
 
 }  // namespace
