@@ -23,7 +23,7 @@ add_custom_command(OUTPUT ${bindings_cpp}
 
 add_library(focusdvr_kiosk_core STATIC
   controls.cpp script.cpp kiosk_config.cpp state_file.cpp adaptive_quality.cpp focus_tools.cpp view_state.cpp
-  keyboard_mouse.cpp platform_report.cpp first_run_scene.cpp default_bindings.cpp view_model.cpp ${bindings_cpp})
+  keyboard_mouse.cpp platform_report.cpp first_run_scene.cpp default_bindings.cpp view_model.cpp browser_model.cpp ${bindings_cpp})
 target_include_directories(focusdvr_kiosk_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(focusdvr_kiosk_core PUBLIC focusdvr_scene focusdvr_kms_select focusdvr_headers focusdvr_os
                       focusdvr_dicom_names)
@@ -81,7 +81,7 @@ target_compile_options(focusdvr_imgui_gles3 PRIVATE -w)
 
 # The loop's stages (kiosk_app.cpp wires them): control sources, frame renderer, present stage.
 add_executable(focusdvr main.cpp kiosk_app.cpp hud.cpp frame_transfer.cpp control_sources.cpp frame_renderer.cpp
-  present_stage.cpp)
+  present_stage.cpp browser_mode.cpp)
 target_link_libraries(focusdvr PRIVATE focusdvr_kiosk_core focusdvr_display focusdvr_image_io focusdvr_imgui_gles3
   focusdvr_service)
 foreach(dep CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -97,6 +97,18 @@ if(TARGET focusdvr_study)
   target_link_libraries(focusdvr PRIVATE focusdvr_study)
 else()
   target_sources(focusdvr PRIVATE study_kiosk_mode_none.cpp study_pick.cpp)
+endif()
+if(TARGET focusdvr_store)
+  target_sources(focusdvr PRIVATE store_catalog.cpp)
+  target_link_libraries(focusdvr PRIVATE focusdvr_store)
+else()
+  target_sources(focusdvr PRIVATE store_catalog_none.cpp)
+endif()
+if(TARGET focusdvr_dicomnet)
+  target_sources(focusdvr PRIVATE pacs_access.cpp)
+  target_link_libraries(focusdvr PRIVATE focusdvr_dicomnet)
+else()
+  target_sources(focusdvr PRIVATE pacs_access_none.cpp)
 endif()
 if(TARGET focusdvr_input)
   target_sources(focusdvr PRIVATE hub_source.cpp)

@@ -18,7 +18,9 @@
 #include "first_run_scene.h"
 #include "frame_renderer.h"
 #include "hud.h"
+#include "browser_mode.h"
 #include "kiosk_mode.h"
+#include "pacs_access.h"
 #include "platform/error.h"
 #include "platform/image/image_io.h"
 #include "platform/os/atomic_file.h"
@@ -131,7 +133,17 @@ void Kiosk::note(const std::string& message, std::int64_t now, double seconds) {
 }
 
 void Kiosk::start_mode() {
-  if (opt_.study_path.empty()) return;
+  if (opt_.study_path.empty()) {
+    // A store configured: the study browser (its list first, unless a scene was asked for explicitly).
+    if (cfg_.intake.store_folder.empty() || opt_.browser == "off") return;
+    BrowserOptions b;
+    b.catalog = open_store_catalog({cfg_.intake.store_folder, cfg_.intake.settle_s, cfg_.show_patient});
+    b.views_dir = cfg_.intake.store_folder + ".views";
+    b.start_shown = opt_.browser != "viewer";
+    b.pacs = make_pacs_access(cfg_.intake, cfg_.show_patient);
+    mode_ = make_browser_mode(std::move(b));
+    return;
+  }
   StudyLaunch so;
   so.study_path = opt_.study_path;
   so.reader_id = opt_.study_reader;
@@ -156,7 +168,11 @@ void Kiosk::load_scene() {
     ~TrimAfter() { malloc_trim(0); }
   } trim;
   Scene scene = load_kiosk_scene(cfg_.scene_path, opt_.scene_overrides);
-  if (mode_ && mode_->has_scene()) {  // the mode's scene; its volume is kept when the next one uses the same
+  Volume own;
+  if (mode_ && mode_->take_volume(own)) {  // a mode with its own volume (a store series)
+    volume_ = std::move(own);
+    scene = mode_->scene();
+  } else if (mode_ && mode_->has_scene()) {  // the mode's scene; its volume is kept when the next one uses the same
     const VolumeSpec old = view_.loaded() ? view_.view().base().volume : VolumeSpec{};
     scene = mode_->scene();
     if (!(view_.loaded() && same_volume(old, scene.volume))) volume_ = load_scene_volume(scene);
@@ -168,6 +184,7 @@ void Kiosk::load_scene() {
   const bool first_run = cfg_.scene_path.empty() && !mode_ && scene.volume.source == "phantom:ct-angiography" &&
                          !scene.lens.focus_mm;  // the first run focuses on the stenosis
   view_.load(scene, volume_, present_->width(), present_->height(), first_run ? &stenosis : nullptr);
+  if (mode_) mode_->scene_loaded(view_.controls());
   renderer_->set_volume(volume_);
   spdlog::info("scene {}: volume {} ({}x{}x{}), {} materials", scene.origin, volume_.source, volume_.dims.x,
                volume_.dims.y, volume_.dims.z, scene.tf.materials.size());
@@ -218,6 +235,7 @@ void Kiosk::handle(const ControlEvent& e, bool from_user) {
   const bool was_sweeping = controls.value("focus.sweep") != 0;
   ControlOutcome out = controls.apply(e);
   if (!out.known) {
+    if (e.control.rfind("browser.", 0) == 0) return;  // the browser's controls, without a browser: nothing to do
     spdlog::warn("unknown control \"{}\" from {}", e.control, e.source);
     return;
   }
@@ -495,9 +513,11 @@ int Kiosk::run() {
     }
     // 1. Controls from every source, in one stream.
     bool quit = false;
+    // A mode's full-screen list hides the image: nothing is rendered, and scripts need not wait for it.
+    const bool image_hidden = mode_ && !mode_->shows_image();
     for (const auto& source : sources_) {
       std::vector<SourcedEvent> events;
-      source->poll(now, view_.converged(), events);
+      source->poll(now, view_.converged() || image_hidden, events);
       for (const SourcedEvent& e : events) handle(e.event, e.from_user);
       if (source.get() == keyboard_ && keyboard_->keys().quit_requested()) {
         quit = true;
@@ -512,17 +532,27 @@ int Kiosk::run() {
       mode_->tick(now, view_.converged());
       mode_->observe(view_.controls(), now);
       if (mode_->take_scene_change()) {
-        load_scene();
+        try {
+          load_scene();
+        } catch (const InputError& e) {  // a series that does not load must not end the kiosk
+          spdlog::error("{}", e.what());
+          note(e.what(), now, 5);
+        }
         view_.restart_still(now, cfg_.settle_ms);
       }
     }
     // A snapshot of a converged view is the image already rendered: no extra frame (which would add a sample).
     if (view_.converged()) write_pending_snapshots();
     // 3. Render and present, or idle.
-    const bool idle = view_.converged() && snapshots_pending_ == 0 && !view_.sweeping();
+    const bool list_only = mode_ && !mode_->shows_image();
+    const bool idle = (view_.converged() || list_only) && snapshots_pending_ == 0 && !view_.sweeping();
     if (idle && mode_ && mode_->needs_redraw(now)) {  // the mode's screen changed over a frozen image
       present_->compose(nullptr, 0, [&] { mode_->draw(present_->width(), present_->height(), now); });
       present_->present();
+      if (!ready_sent) {  // a kiosk that starts on a list is ready once the list is up
+        service_notify("READY=1");
+        ready_sent = true;
+      }
     }
     if (idle) {
       if (auto_exit && script_->finished()) {
@@ -570,7 +600,7 @@ int Kiosk::run() {
   service_notify("STOPPING=1");
   if (saver_) saver_->flush(view_.saved_state());
   if (present_->has_screenshot()) save_image(present_->screenshot(), opt_.screenshot_path, "screenshot");  // HUD included
-  if (exited_converged) save_image(renderer_->host_image(), cfg_.snapshot_dir + "/focusdvr-headless.png", "converged frame");
+  if (exited_converged && frames_ > 0) save_image(renderer_->host_image(), cfg_.snapshot_dir + "/focusdvr-headless.png", "converged frame");
   dump_state();
   spdlog::info("present: {}; frame {:.2f} ms mean, render {:.2f} ms, transfer {:.2f} ms", renderer_->describe_present(),
                mean_of(frame_times_ms_.values()), mean_of(render_times_ms_.values()), mean_of(transfer_times_ms_.values()));

@@ -33,6 +33,7 @@ struct KioskOptions {
   bool display_given = false;          // --display was on the command line
   std::string study_reader;            // --reader: pseudonymous reader ID (empty: asked on screen)
   bool study_author = false;           // --author: study author mode (app/kiosk/study_mode.h)
+  std::string browser = "list";        // --browser: with a store, start on the list | viewer | off
 };
 
 // Returns the process exit code.

@@ -12,6 +12,7 @@
 #include "app/scene/scene.h"
 #include "controls.h"
 #include "input/control_event.h"
+#include "kernels/volume.h"
 #include "platform/display/display.h"
 
 namespace fdvr {
@@ -37,8 +38,14 @@ class KioskMode {
   virtual bool has_scene() const = 0;
   virtual Scene scene() const = 0;
   virtual bool take_scene_change() = 0;
-  // Whether the loaded volume can be kept for the next scene (same source and mapping).
-  virtual bool keep_volume_for_scene() const { return true; }
+  // A mode that brings its own volume (the browser's store series): loads it now (the kiosk holds the watchdog
+  // grace meanwhile) and hands it over; false: the kiosk loads the scene's volume itself.
+  virtual bool take_volume(Volume& out) {
+    (void)out;
+    return false;
+  }
+  // After the kiosk loaded the mode's scene: the controls start from it; a mode may restore saved values.
+  virtual void scene_loaded(ControlRegistry& controls) { (void)controls; }
 
   // Drawing over the presented image, and redraws the mode needs over a frozen image.
   virtual void draw(int w, int h, std::int64_t now_ns) = 0;

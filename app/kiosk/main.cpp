@@ -53,6 +53,10 @@ int run(int argc, char** argv) {
   app.add_option("--study", o.study_path, "reader study file (study mode)");
   app.add_option("--reader", o.study_reader, "study mode: pseudonymous reader ID (default: asked on screen)");
   app.add_flag("--author", o.study_author, "study mode: author cases (save the view, mark, edit, delete)");
+  std::string store;
+  app.add_option("--store", store, "study store folder (overrides store.folder): the study browser");
+  app.add_option("--browser", o.browser, "with a store: start on the study list (list), on the scene (viewer), or off")
+      ->check(CLI::IsMember({"list", "viewer", "off"}));
   CLI11_PARSE(app, argc, argv);
 
   int w = 0, h = 0;
@@ -68,6 +72,7 @@ int run(int argc, char** argv) {
     if (!backend.empty()) c.backend = backend;
     if (!state_file.empty()) c.state_file = state_file;
     if (!snapshot_dir.empty()) c.snapshot_dir = snapshot_dir;
+    if (!store.empty()) c.intake.store_folder = store;
     if (no_hud) c.hud_visible = false;
     if (w > 0) c.display_options.width = w, c.display_options.height = h;
   };

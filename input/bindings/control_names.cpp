@@ -10,7 +10,8 @@ const std::vector<std::string>& known_control_names() {
       "fbcc.mode",      "fbcc.strength", "edge.color",      "camera.yaw",      "camera.pitch",
       "camera.roll",    "camera.pan_x", "camera.pan_y",     "camera.zoom",     "focus.pick",
       "focus.sweep",    "focus.lock",   "preset.next",      "snapshot",        "reset",
-      "study.yes",      "study.no",     "study.next",
+      "study.yes",      "study.no",     "study.next",      "browser.move",    "browser.open",
+      "browser.back",   "browser.query",
   };
   return names;
 }

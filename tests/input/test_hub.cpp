@@ -173,7 +173,9 @@ TEST(Hub, FloodOfTenThousandReportsIsCoalescedAndBounded) {
   for (auto& e : events) blur_events += e.control == "material.blur";
   EXPECT_EQ(blur_events, 1);
   EXPECT_EQ(total(events, "material.blur", ControlChange::Relative), 10000.0);
-  EXPECT_LE(events.size(), std::size_t(1 + kMaxTriggersPerControl + 2));
+  EXPECT_EQ(total(events, "browser.move", ControlChange::Relative), 10000.0);  // the jog's second binding
+  // Per control: the jog's two relative events, button 3's triggers of its two controls, the ring.
+  EXPECT_LE(events.size(), std::size_t(2 + 2 * kMaxTriggersPerControl + 2));
   InputHubCounters c = hub.counters();
   EXPECT_LE(c.queue.high_water, 256u);
   EXPECT_EQ(c.queue.capacity, 256u);
@@ -205,7 +207,7 @@ TEST(Hub, VirtualDeviceFloodFromAnotherThread) {
   producer.join();
   blur += total(hub.poll(kSec * 100000), "material.blur", ControlChange::Relative);
   EXPECT_EQ(blur, 10000.0);          // nothing lost: relative events merge
-  EXPECT_LE(max_per_poll, 1u);       // one control event per frame however fast the producer is
+  EXPECT_LE(max_per_poll, 2u);       // one event per bound control (blur, browser.move) however fast the producer is
   EXPECT_LE(hub.counters().queue.high_water, 64u);
   EXPECT_EQ(hub.counters().queue.dropped, 0u);
   EXPECT_THROW(hub.add_virtual_device("no such device"), InputError);

@@ -1,0 +1,13 @@
+// The browser's PACS panel through platform/dicomnet: C-FIND of studies (date range, modality) and C-GET of a
+// study straight into the store (its series then show in the list as "receiving n", then "ready"). Empty
+// functions when no PACS is configured ([pacs] ae_title) or this build has no DICOM networking.
+#pragma once
+
+#include "browser_mode.h"
+#include "kiosk_config.h"
+
+namespace fdvr {
+
+PacsAccess make_pacs_access(const IntakeConfig& intake, bool show_patient);
+
+}  // namespace fdvr
