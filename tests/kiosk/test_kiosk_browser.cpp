@@ -2,7 +2,7 @@
 // original and two copies with their own UIDs, numbers and descriptions, made here with GDCM), and a headless
 // kiosk on it driven by replayed device captures alone: the shuttle's jog moves two series down, the dial one
 // back up and its press opens the selection. The state dump must name the second series as the one opened,
-// with the preset the rule gives its description.
+// with the preset the rule gives its description, and a second run that opens it again restores its lens.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -89,18 +89,23 @@ TEST(KioskBrowser, JogAndDialCapturesMoveToTheSecondSeriesAndTheDialOpensIt) {
   }
   const std::string fixtures = std::string(FOCUSDVR_SOURCE_DIR) + "/tests/input/fixtures/";
   std::ofstream(dir + "/k.toml") << "[render]\nrefine_frames = 2\n";
-  // The captures take 1.7 s; the script keeps the kiosk running until they have played (and the image converged).
-  std::ofstream(dir + "/wait.script") << "2500 camera.zoom add 0\n";
-  Child k = spawn({FOCUSDVR_KIOSK_BIN, "--config", dir + "/k.toml", "--store", root, "--display", "headless", "--size",
-                   "160x120", "--backend", "cpu", "--snapshot-dir", dir, "--replay", fixtures + "shuttle_browse.hid",
-                   "--replay", fixtures + "surface_dial_browse.hid", "--script", dir + "/wait.script", "--dump-state",
-                   dir + "/dump.json"},
-                  dir + "/log.txt");
-  const int rc = wait_for(k, 300);
-  const std::string log = read_file(dir + "/log.txt");
+  // The captures take 1.7 s; the script keeps the kiosk running until they have played and the opened series has
+  // converged, then changes its lens (kept for the next time this series is opened).
+  std::ofstream(dir + "/wait.script") << "2500 camera.zoom add 0\nconverged aperture set 7.5\nconverged camera.zoom add 0\n";
+  std::ofstream(dir + "/again.script") << "2500 camera.zoom add 0\nconverged camera.zoom add 0\n";
+  auto run = [&](const std::string& script, const std::string& tag) {
+    Child k = spawn({FOCUSDVR_KIOSK_BIN, "--config", dir + "/k.toml", "--store", root, "--display", "headless", "--size",
+                     "160x120", "--backend", "cpu", "--snapshot-dir", dir, "--replay", fixtures + "shuttle_browse.hid",
+                     "--replay", fixtures + "surface_dial_browse.hid", "--script", dir + "/" + script, "--dump-state",
+                     dir + "/" + tag + ".json"},
+                    dir + "/" + tag + ".txt");
+    return wait_for(k, 300);
+  };
+  const int rc = run("wait.script", "first");
+  const std::string log = read_file(dir + "/first.txt");
   if (rc == 1 && log.find("headless display:") != std::string::npos) GTEST_SKIP() << "no headless EGL here: " << log;
   ASSERT_EQ(rc, 0) << log;
-  const auto j = nlohmann::json::parse(read_file(dir + "/dump.json"));
+  const auto j = nlohmann::json::parse(read_file(dir + "/first.json"));
   ASSERT_TRUE(j.contains("mode")) << j.dump(2);
   EXPECT_EQ(j["mode"]["name"], "browser");
   EXPECT_EQ(j["mode"]["opened_series"], uids[1]) << log;
@@ -109,6 +114,14 @@ TEST(KioskBrowser, JogAndDialCapturesMoveToTheSecondSeriesAndTheDialOpensIt) {
   EXPECT_EQ(j["mode"]["shown"], "series");
   EXPECT_TRUE(j["converged"].get<bool>());
   EXPECT_NE(log.find("browser: opened series " + uids[1]), std::string::npos) << log;
+  EXPECT_EQ(j["controls"]["aperture"].get<double>(), 7.5);
+
+  // Opened again (same captures), the series comes back with the lens it was left with.
+  ASSERT_EQ(run("again.script", "again"), 0) << read_file(dir + "/again.txt");
+  const auto again = nlohmann::json::parse(read_file(dir + "/again.json"));
+  EXPECT_EQ(again["mode"]["opened_series"], uids[1]);
+  EXPECT_EQ(again["controls"]["aperture"].get<double>(), 7.5) << read_file(dir + "/again.txt");
+  EXPECT_NE(read_file(dir + "/again.txt").find("restored the last view and lens of series " + uids[1]), std::string::npos);
 }
 
 }  // namespace
