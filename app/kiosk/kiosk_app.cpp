@@ -177,6 +177,9 @@ void Kiosk::load_scene() {
     scene = mode_->scene();
     if (!(view_.loaded() && same_volume(old, scene.volume))) volume_ = load_scene_volume(scene);
   } else {
+    // Behind a mode's list (the browser before anything is opened) the built-in phantom is never seen: a small
+    // one keeps the start fast.
+    if (mode_ && !mode_->shows_image() && cfg_.scene_path.empty()) scene.volume.phantom_size = 32;
     volume_ = load_scene_volume(scene, cfg_.show_patient);  // the identity only where configured (never logged)
   }
   build_render_params(scene, volume_);  // validates the lens against the volume now, not mid-loop
