@@ -156,6 +156,10 @@ class BrowserMode : public KioskMode {
       back(e.time_ns);
     } else if (c == "browser.query" && e.change == ControlChange::Trigger) {
       toggle_query(e.time_ns);
+    } else if (c == "browser.query" && e.change == ControlChange::Absolute) {  // the date filter, and search
+      date_choice_ = std::clamp(int(std::lround(e.value)), 0, 3);
+      if (!query_shown_) toggle_query(e.time_ns);
+      else run_query(e.time_ns);
     }
     return true;
   }
@@ -394,6 +398,7 @@ class BrowserMode : public KioskMode {
       }
       spdlog::info("browser: {}", r);
       retrieving_ = false;
+      retrieved_ = r;
     });
     query_shown_ = false;
   }
@@ -605,6 +610,7 @@ class BrowserMode : public KioskMode {
   double query_fraction_ = 0;
   std::vector<PacsQueryRow> query_rows_;
   std::atomic<bool> retrieving_{false};
+  std::string retrieved_;  // the last retrieve's summary (written by its thread before retrieving_ clears)
   std::thread retrieve_thread_;
 };
 

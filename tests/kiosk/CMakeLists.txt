@@ -27,8 +27,10 @@ endif()
 
 # The study browser on a real study store (platform/store), series made with GDCM from the shared CT head.
 if(TARGET focusdvr_store)
-  focusdvr_add_test(test_kiosk_browser test_kiosk_browser.cpp child_process.cpp)
-  target_include_directories(test_kiosk_browser PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR})
+  # The PACS test starts Orthanc with tests/dicomnet's helper.
+  focusdvr_add_test(test_kiosk_browser test_kiosk_browser.cpp child_process.cpp ../dicomnet/peers.cpp)
+  target_include_directories(test_kiosk_browser PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}
+                                                        ${CMAKE_SOURCE_DIR}/tests/dicomnet)
   target_include_directories(test_kiosk_browser SYSTEM PRIVATE ${GDCM_INCLUDE_DIRS})
   target_link_libraries(test_kiosk_browser PRIVATE focusdvr_store gdcmMSFF gdcmDSED gdcmCommon)
   if(TARGET nlohmann_json::nlohmann_json)

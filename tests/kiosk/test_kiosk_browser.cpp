@@ -15,6 +15,7 @@
 #include <fstream>
 
 #include "child_process.h"
+#include "peers.h"
 #include "platform/store/instance_header.h"
 #include "platform/store/study_store.h"
 
@@ -122,6 +123,41 @@ TEST(KioskBrowser, JogAndDialCapturesMoveToTheSecondSeriesAndTheDialOpensIt) {
   EXPECT_EQ(again["mode"]["opened_series"], uids[1]);
   EXPECT_EQ(again["controls"]["aperture"].get<double>(), 7.5) << read_file(dir + "/again.txt");
   EXPECT_NE(read_file(dir + "/again.txt").find("restored the last view and lens of series " + uids[1]), std::string::npos);
+}
+
+// Query/retrieve from the browser against a real PACS (Orthanc on loopback holding the shared series): the PACS
+// panel's search (any date), then "open" on the found study retrieves it with C-GET into the empty store.
+TEST(KioskBrowser, PacsPanelFindsAndRetrievesAStudyIntoTheStore) {
+  if (test::find_program("Orthanc").empty()) GTEST_SKIP() << "Orthanc not installed (Debian package orthanc)";
+  const std::string series = std::string(FOCUSDVR_SHARED_DATA) + "/dicom/ct-head-ge-tilt";
+  if (!fs::exists(series + "/01.dcm")) GTEST_SKIP() << "shared DICOM series absent";
+  const std::string dir = temp_dir("kiosk_browser_pacs");
+  test::Orthanc pacs(dir + "/orthanc", {{"focusdvr", "FOCUSDVR", test::free_port()}});
+  ASSERT_TRUE(pacs.running()) << read_file(pacs.log());
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(series))
+    if (e.path().extension() == ".dcm") pacs.upload(e.path().string()), ++files;
+  std::ofstream(dir + "/k.toml") << "[store]\nfolder = \"" << dir << "/store\"\n[pacs]\nae_title = \"ORTHANC\"\nport = "
+                                 << pacs.dicom_port() << "\n";
+  // Search (date filter 3: any), retrieve the first study found, then keep running while it arrives.
+  std::ofstream(dir + "/q.script") << "300 browser.query set 3\n+1500 browser.open trigger\n+12000 browser.move add 0\n";
+  Child k = spawn({FOCUSDVR_KIOSK_BIN, "--config", dir + "/k.toml", "--display", "headless", "--size", "160x120",
+                   "--backend", "cpu", "--snapshot-dir", dir, "--script", dir + "/q.script"},
+                  dir + "/log.txt");
+  const int rc = wait_for(k, 300);
+  const std::string log = read_file(dir + "/log.txt");
+  if (rc == 1 && log.find("headless display:") != std::string::npos) GTEST_SKIP() << "no headless EGL here: " << log;
+  ASSERT_EQ(rc, 0) << log;
+  EXPECT_NE(log.find("browser: retrieved " + std::to_string(files) + " images (0 failed)"), std::string::npos) << log;
+  store::StoreConfig c;
+  c.root = dir + "/store";
+  c.keep_free_bytes = 0;
+  auto s = store::StudyStore::open(c);
+  const auto studies = s->studies();
+  ASSERT_EQ(studies.size(), 1u);
+  const auto list = s->series(studies[0].study_uid);
+  ASSERT_EQ(list.size(), 1u);
+  EXPECT_EQ(list[0].frame_count, files);
 }
 
 }  // namespace
