@@ -17,9 +17,11 @@
 #include "controls.h"
 #include "first_run_scene.h"
 #include "frame_renderer.h"
+#include "browser_mode.h"
 #include "hud.h"
 #include "input_pump.h"
 #include "kiosk_mode.h"
+#include "pacs_access.h"
 #include "platform/error.h"
 #include "platform/image/image_io.h"
 #include "platform/os/atomic_file.h"
@@ -157,7 +159,17 @@ void Kiosk::note(const std::string& message, std::int64_t now, double seconds) {
 }
 
 void Kiosk::start_mode() {
-  if (opt_.study_path.empty()) return;
+  if (opt_.study_path.empty()) {
+    // A store configured: the study browser (its list first, unless a scene was asked for explicitly).
+    if (cfg_.intake.store_folder.empty() || opt_.browser == "off") return;
+    BrowserOptions b;
+    b.catalog = open_store_catalog({cfg_.intake.store_folder, cfg_.intake.settle_s, cfg_.show_patient});
+    b.views_dir = cfg_.intake.store_folder + ".views";
+    b.start_shown = opt_.browser != "viewer";
+    b.pacs = make_pacs_access(cfg_.intake, cfg_.show_patient);
+    mode_ = make_browser_mode(std::move(b));
+    return;
+  }
   StudyLaunch so;
   so.study_path = opt_.study_path;
   so.reader_id = opt_.study_reader;
@@ -183,11 +195,18 @@ void Kiosk::load_scene() {
     ~TrimAfter() { malloc_trim(0); }
   } trim;
   Scene scene = load_kiosk_scene(cfg_.scene_path, opt_.scene_overrides);
-  if (mode_ && mode_->has_scene()) {  // the mode's scene; its volume is kept when the next one uses the same
+  Volume own;
+  if (mode_ && mode_->take_volume(own)) {  // a mode with its own volume (a store series)
+    volume_ = std::move(own);
+    scene = mode_->scene();
+  } else if (mode_ && mode_->has_scene()) {  // the mode's scene; its volume is kept when the next one uses the same
     const VolumeSpec old = view_.loaded() ? view_.view().base().volume : VolumeSpec{};
     scene = mode_->scene();
     if (!(view_.loaded() && same_volume(old, scene.volume))) volume_ = load_scene_volume(scene);
   } else {
+    // Behind a mode's list (the browser before anything is opened) the built-in phantom is never seen: a small
+    // one keeps the start fast.
+    if (mode_ && !mode_->shows_image() && cfg_.scene_path.empty()) scene.volume.phantom_size = 32;
     volume_ = load_scene_volume(scene, cfg_.show_patient);  // the identity only where configured (never logged)
   }
   build_render_params(scene, volume_);  // validates the lens against the volume now, not mid-loop
@@ -197,6 +216,7 @@ void Kiosk::load_scene() {
   const KioskMode::ImageRegion ir = image_region();
   view_.load(scene, volume_, ir.w, ir.h, first_run ? &stenosis : nullptr);
   configure_rock_controls(view_.controls(), cfg_.rock);
+  if (mode_) mode_->scene_loaded(view_.controls());
   set_rocking(false, 0);
   renderer_->set_volume(volume_);
   spdlog::info("scene {}: volume {} ({}x{}x{}), {} materials", scene.origin, volume_.source, volume_.dims.x,
@@ -252,6 +272,7 @@ void Kiosk::handle(const ControlEvent& e, bool from_user) {
   const bool was_sweeping = controls.value("focus.sweep") != 0;
   ControlOutcome out = controls.apply(e);
   if (!out.known) {
+    if (e.control.rfind("browser.", 0) == 0) return;  // the browser's controls, without a browser: nothing to do
     spdlog::warn("unknown control \"{}\" from {}", e.control, e.source);
     return;
   }
@@ -345,9 +366,10 @@ void Kiosk::render_frame(std::int64_t now) {
 // The last image again with the overlays as they are now (HUD, message, the mode's screen): no render.
 void Kiosk::recomposite() {
   const KioskMode::ImageRegion ir = image_region();
+  const bool hud = hud_visible_ && (!mode_ || mode_->shows_image());
   HudModel m;
-  if (hud_visible_) m = hud_model(), m.refine_frames = refine_frames();
-  present_->compose({ir.x, ir.y, ir.w, ir.h}, hud_visible_ ? &m : nullptr, 1.0 / 60, [&] {
+  if (hud) m = hud_model(), m.refine_frames = refine_frames();
+  present_->compose({ir.x, ir.y, ir.w, ir.h}, hud ? &m : nullptr, 1.0 / 60, [&] {
     if (mode_) mode_->draw(present_->width(), present_->height(), now_ns());
   });
   present_->present();
@@ -655,9 +677,11 @@ int Kiosk::run() {
     }
     // 1. Controls from every source, in one stream.
     bool quit = false;
+    // A mode's full-screen list hides the image: nothing is rendered, and scripts need not wait for it.
+    const bool image_hidden = mode_ && !mode_->shows_image();
     for (const auto& source : sources_) {
       std::vector<SourcedEvent> events;
-      source->poll(now, view_.converged() && (!mode_ || mode_->settled(now)), events);
+      source->poll(now, (view_.converged() || image_hidden) && (!mode_ || mode_->settled(now)), events);
       for (const SourcedEvent& e : events) handle(e.event, e.from_user);
       if (source.get() == keyboard_ && keyboard_->keys().quit_requested()) {
         quit = true;
@@ -679,7 +703,12 @@ int Kiosk::run() {
       }
       if (mode_->take_scene_change()) {
         mode_rock_started_ = false;
-        load_scene();
+        try {
+          load_scene();
+        } catch (const InputError& e) {  // a series that does not load must not end the kiosk
+          spdlog::error("{}", e.what());
+          note(e.what(), now, 5);
+        }
         view_.restart_still(now, cfg_.settle_ms);
       }
     }
@@ -691,8 +720,15 @@ int Kiosk::run() {
     // A snapshot of a converged view is the image already rendered: no extra frame (which would add a sample).
     if (view_.converged()) write_pending_snapshots();
     // 3. Render and present, or idle.
-    const bool idle = view_.converged() && snapshots_pending_ == 0 && !view_.sweeping();
-    if (idle && mode_ && mode_->needs_redraw(now)) recomposite();  // the mode's screen changed, image frozen
+    const bool list_only = mode_ && !mode_->shows_image();
+    const bool idle = (view_.converged() || list_only) && snapshots_pending_ == 0 && !view_.sweeping();
+    if (idle && mode_ && mode_->needs_redraw(now)) {  // the mode's screen changed over a frozen image
+      recomposite();
+      if (!ready_sent) {  // a kiosk that starts on a list is ready once the list is up
+        service_notify("READY=1");
+        ready_sent = true;
+      }
+    }
     if (idle && overlay_key(now) != presented_overlay_) recomposite();  // HUD or message changed, view still
     if (rock_.active()) {
       rock_step(now);
@@ -744,7 +780,7 @@ int Kiosk::run() {
   service_notify("STOPPING=1");
   if (saver_) saver_->flush(view_.saved_state());
   if (present_->has_screenshot()) save_image(present_->screenshot(), opt_.screenshot_path, "screenshot");  // HUD included
-  if (exited_converged) save_image(renderer_->host_image(), cfg_.snapshot_dir + "/focusdvr-headless.png", "converged frame");
+  if (exited_converged && frames_ > 0) save_image(renderer_->host_image(), cfg_.snapshot_dir + "/focusdvr-headless.png", "converged frame");
   dump_state();
   spdlog::info("present: {}; frame {:.2f} ms mean, render {:.2f} ms, transfer {:.2f} ms", renderer_->describe_present(),
                mean_of(frame_times_ms_.values()), mean_of(render_times_ms_.values()), mean_of(transfer_times_ms_.values()));
