@@ -1,5 +1,9 @@
 #include "kiosk_app.h"
 
+#if FOCUSDVR_HAVE_DICOMNET
+#include "platform/dicomnet/dicomnet.h"
+#endif
+
 #include <GLES3/gl3.h>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -505,6 +509,28 @@ int Kiosk::run() {
   std::vector<std::string> warnings;
   for (const std::string& l : jetson_report(&warnings)) spdlog::info("{}", l);
   for (const std::string& w : warnings) spdlog::warn("{}", w);
+#if FOCUSDVR_HAVE_DICOMNET
+  // The storage SCP a PACS pushes to, into the study store (dicom.listen). Not in study mode: a reader study is
+  // blinded and shows only its cases. Stopped when run() returns (the objects' destructors).
+  std::unique_ptr<store::StudyStore> study_store;
+  std::unique_ptr<dicomnet::StorageScp> scp;
+  if (cfg_.intake.listen && opt_.study_path.empty()) {
+    store::StoreConfig sc;
+    sc.root = cfg_.intake.store_folder;
+    sc.settle_s = cfg_.intake.settle_s;
+    sc.quota_bytes = std::uint64_t(cfg_.intake.quota_mb * 1048576.0);
+    sc.keep_free_bytes = std::uint64_t(cfg_.intake.keep_free_mb * 1048576.0);
+    study_store = store::StudyStore::open(sc);
+    dicomnet::ScpConfig dc;
+    dc.ae_title = cfg_.intake.ae_title;
+    dc.port = cfg_.intake.port;
+    dc.allowed_calling_aes = cfg_.intake.allowed_calling_aes;
+    dc.transfer_syntaxes = cfg_.intake.transfer_syntaxes;
+    dc.timeout_s = cfg_.intake.timeout_s;
+    scp = std::make_unique<dicomnet::StorageScp>(dc, *study_store);
+    scp->start();
+  }
+#endif
 
   presenter_ = std::make_unique<GlPresenter>();
   transfer_ = std::make_unique<FrameTransfer>(parse_present_mode(opt_.present), *renderer_);

@@ -28,6 +28,8 @@
 
 #include <gdcmImage.h>
 #include <gdcmImageReader.h>
+#include <gdcmReader.h>
+#include <gdcmSequenceOfItems.h>
 #include <gdcmScanner.h>
 #include <gdcmTag.h>
 #include <gdcmTrace.h>
@@ -51,9 +53,19 @@ const gdcm::Tag kIntercept(0x0028, 0x1052);
 const gdcm::Tag kThickness(0x0018, 0x0050);
 const gdcm::Tag kSeriesDescription(0x0008, 0x103e);
 const gdcm::Tag kSeriesNumber(0x0020, 0x0011);
+const gdcm::Tag kImageType(0x0008, 0x0008);
+const gdcm::Tag kNumberOfFrames(0x0028, 0x0008);
 // The tags the scan reads, in the order the child sends their values; the identity tags only on request.
 const gdcm::Tag kScanTags[] = {kSeriesUid, kModality, kRows, kCols, kPixelSpacing, kPosition, kOrientation,
-                               kSlope, kIntercept, kThickness, kSeriesDescription, kSeriesNumber};
+                               kSlope, kIntercept, kThickness, kSeriesDescription, kSeriesNumber, kImageType,
+                               kNumberOfFrames};
+// Enhanced CT/MR multi-frame objects: the functional groups that place and scale each frame.
+const gdcm::Tag kSharedGroups(0x5200, 0x9229);
+const gdcm::Tag kPerFrameGroups(0x5200, 0x9230);
+const gdcm::Tag kPlanePositionSeq(0x0020, 0x9113);
+const gdcm::Tag kPlaneOrientationSeq(0x0020, 0x9116);
+const gdcm::Tag kPixelMeasuresSeq(0x0028, 0x9110);
+const gdcm::Tag kValueTransformSeq(0x0028, 0x9145);
 constexpr std::size_t kScanTagCount = sizeof(kScanTags) / sizeof(kScanTags[0]);
 const gdcm::Tag kIdentityTags[] = {gdcm::Tag(0x0010, 0x0010), gdcm::Tag(0x0010, 0x0020), gdcm::Tag(0x0008, 0x0020)};
 constexpr std::size_t kIdentityTagCount = sizeof(kIdentityTags) / sizeof(kIdentityTags[0]);
@@ -94,6 +106,9 @@ std::string join_names(const std::vector<std::string>& files, std::size_t max_li
 // The per-file facts the scanner found; a file is an image slice only when all of them are present.
 struct SliceHeader {
   std::string file, uid, modality, description, number;
+  int frame = -1;       // the frame of a multi-frame object this slice is; -1: a classic one-slice file
+  int frames = 1;       // NumberOfFrames of the file
+  bool mosaic = false;  // ImageType says MOSAIC (Siemens: several slices tiled in one image)
   std::vector<std::string> identity;  // PatientName, PatientID, StudyDate when asked for
   int rows = 0, cols = 0;
   std::vector<double> spacing, position, orientation;
@@ -119,6 +134,8 @@ bool read_header(const std::string& f, const TagValues& v, SliceHeader& h) {
   if (!thickness.empty()) h.thickness = thickness[0];
   h.description = trimmed(v[10].c_str());
   h.number = trimmed(v[11].c_str());
+  h.mosaic = trimmed(v[12].c_str()).find("MOSAIC") != std::string::npos;
+  h.frames = std::max(1, std::atoi(trimmed(v[13].c_str()).c_str()));
   for (std::size_t i = kScanTagCount; i < v.size(); ++i) h.identity.push_back(trimmed(v[i].c_str()));
   return !h.uid.empty() && h.rows > 0 && h.cols > 0 && h.spacing.size() == 2 && h.position.size() == 3 &&
          h.orientation.size() == 6;
@@ -183,25 +200,45 @@ void to_float(const char* buffer, std::size_t n, double slope, double intercept,
   }
 }
 
-// Decodes one slice (any transfer syntax GDCM supports) and maps it to volume values.
-std::vector<float> read_pixels(const SliceHeader& h, const ValueMapping& m) {
+// One file decoded (all its frames): the decoder child keeps the last one, so the frames of a multi-frame object
+// are decoded once, not once per frame.
+struct DecodedFile {
+  std::string file;
+  std::vector<char> buffer;
+  gdcm::PixelFormat pf;
+  unsigned dims[3] = {0, 0, 1};
+};
+
+const DecodedFile& decode_file(const SliceHeader& h) {
+  static DecodedFile last;  // the decoder child is single-threaded
+  if (last.file == h.file) return last;
+  last = DecodedFile();
   gdcm::ImageReader reader;
   reader.SetFileName(h.file.c_str());
   // GDCM reads a file cut short inside its pixel data without failing: it warns "Incomplete Pixel Data" and
   // GetBuffer then returns the declared length, the missing part made up. Its warnings are caught here (this runs
   // in the decoder child, alone) so that such a slice refuses the series instead of being silently filled.
-  std::ostringstream warnings;
+  // Its errors too: for an Enhanced multi-frame object GDCM reports that it cannot compute a z spacing, which this
+  // loader does not use (the frames are placed from their functional groups).
+  std::ostringstream warnings, errors;
   gdcm::Trace::SetWarningStream(warnings);
+  gdcm::Trace::SetErrorStream(errors);
   const bool read = reader.Read();
   gdcm::Trace::SetWarningStream(std::cerr);
+  gdcm::Trace::SetErrorStream(std::cerr);
   if (!read) throw InputError(h.file + ": GDCM cannot decode the image (corrupt or unsupported encoding)");
   if (warnings.str().find("Incomplete Pixel Data") != std::string::npos)
     throw InputError(h.file + ": truncated slice: the file ends inside its pixel data (shorter than " +
                      std::to_string(h.cols) + "x" + std::to_string(h.rows) + " pixels); the series is refused");
   const gdcm::Image& image = reader.GetImage();
   const unsigned int* dims = image.GetDimensions();
-  if (image.GetNumberOfDimensions() == 3 && dims[2] > 1)
-    throw InputError(h.file + ": multi-frame images are not supported (" + std::to_string(dims[2]) + " frames)");
+  const unsigned frames = image.GetNumberOfDimensions() == 3 ? dims[2] : 1;
+  if (h.frame < 0 && frames > 1)
+    throw InputError(h.file + ": a multi-frame image (" + std::to_string(frames) + " frames) without per-frame "
+                     "positions (no Enhanced CT/MR functional groups): it cannot be placed in patient space");
+  if (h.frame >= 0 && int(frames) != h.frames)
+    throw InputError(h.file + ": the pixel data holds " + std::to_string(frames) + " frames but NumberOfFrames is " +
+                     std::to_string(h.frames));
   if (int(dims[0]) != h.cols || int(dims[1]) != h.rows)
     throw InputError(h.file + ": pixel data is " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) +
                      " but the header says " + std::to_string(h.cols) + "x" + std::to_string(h.rows));
@@ -209,37 +246,102 @@ std::vector<float> read_pixels(const SliceHeader& h, const ValueMapping& m) {
   if (pf.GetSamplesPerPixel() != 1)
     throw InputError(h.file + ": colour images are not supported (" + std::to_string(pf.GetSamplesPerPixel()) +
                      " samples per pixel)");
-  std::size_t n = static_cast<std::size_t>(h.cols) * h.rows;
+  const std::size_t n = static_cast<std::size_t>(h.cols) * h.rows * frames;
   // Pixel data whose own length is shorter than the raster (GDCM's raw codec then pads the buffer).
   if (const gdcm::ByteValue* bv = image.GetDataElement().GetByteValue()) {
     const std::size_t need_bytes = n * ((pf.GetBitsAllocated() + 7) / 8);
     if (bv->GetLength() < need_bytes)
       throw InputError(h.file + ": short slice: its pixel data holds " + std::to_string(bv->GetLength()) +
-                       " bytes, but " + std::to_string(h.cols) + "x" + std::to_string(h.rows) + " pixels of " +
+                       " bytes, but " + std::to_string(h.cols) + "x" + std::to_string(h.rows) +
+                       (frames > 1 ? "x" + std::to_string(frames) : std::string()) + " pixels of " +
                        std::to_string(pf.GetBitsAllocated()) + " bits need " + std::to_string(need_bytes) +
                        "; the series is refused");
   }
-  std::vector<char> buffer(image.GetBufferLength());
-  if (!image.GetBuffer(buffer.data())) throw InputError(h.file + ": cannot decode the pixel data");
+  last.buffer.resize(image.GetBufferLength());
+  if (!image.GetBuffer(last.buffer.data())) throw InputError(h.file + ": cannot decode the pixel data");
+  last.pf = pf;
+  last.dims[0] = dims[0], last.dims[1] = dims[1], last.dims[2] = frames;
+  last.file = h.file;
+  return last;
+}
+
+// Decodes one slice (any transfer syntax GDCM supports; one frame of a multi-frame object) and maps it to values.
+std::vector<float> read_pixels(const SliceHeader& h, const ValueMapping& m) {
+  const DecodedFile& d = decode_file(h);
+  const std::size_t n = static_cast<std::size_t>(h.cols) * h.rows;
+  const std::size_t frame = h.frame < 0 ? 0 : std::size_t(h.frame);
   auto need = [&](std::size_t bytes) {
-    if (buffer.size() < n * bytes)
+    if (d.buffer.size() < (frame + 1) * n * bytes)
       throw InputError(h.file + ": pixel data is shorter than " + std::to_string(h.cols) + "x" +
                        std::to_string(h.rows) + " pixels (truncated file?)");
+    return d.buffer.data() + frame * n * bytes;
   };
   std::vector<float> out;
-  switch (pf.GetScalarType()) {
-    case gdcm::PixelFormat::UINT8: need(1); to_float<std::uint8_t>(buffer.data(), n, m.slope, m.intercept, out); break;
-    case gdcm::PixelFormat::INT8: need(1); to_float<std::int8_t>(buffer.data(), n, m.slope, m.intercept, out); break;
+  switch (d.pf.GetScalarType()) {
+    case gdcm::PixelFormat::UINT8: to_float<std::uint8_t>(need(1), n, m.slope, m.intercept, out); break;
+    case gdcm::PixelFormat::INT8: to_float<std::int8_t>(need(1), n, m.slope, m.intercept, out); break;
     case gdcm::PixelFormat::UINT12:
-    case gdcm::PixelFormat::UINT16: need(2); to_float<std::uint16_t>(buffer.data(), n, m.slope, m.intercept, out); break;
+    case gdcm::PixelFormat::UINT16: to_float<std::uint16_t>(need(2), n, m.slope, m.intercept, out); break;
     case gdcm::PixelFormat::INT12:
-    case gdcm::PixelFormat::INT16: need(2); to_float<std::int16_t>(buffer.data(), n, m.slope, m.intercept, out); break;
-    case gdcm::PixelFormat::UINT32: need(4); to_float<std::uint32_t>(buffer.data(), n, m.slope, m.intercept, out); break;
-    case gdcm::PixelFormat::INT32: need(4); to_float<std::int32_t>(buffer.data(), n, m.slope, m.intercept, out); break;
-    case gdcm::PixelFormat::FLOAT32: need(4); to_float<float>(buffer.data(), n, m.slope, m.intercept, out); break;
-    case gdcm::PixelFormat::FLOAT64: need(8); to_float<double>(buffer.data(), n, m.slope, m.intercept, out); break;
+    case gdcm::PixelFormat::INT16: to_float<std::int16_t>(need(2), n, m.slope, m.intercept, out); break;
+    case gdcm::PixelFormat::UINT32: to_float<std::uint32_t>(need(4), n, m.slope, m.intercept, out); break;
+    case gdcm::PixelFormat::INT32: to_float<std::int32_t>(need(4), n, m.slope, m.intercept, out); break;
+    case gdcm::PixelFormat::FLOAT32: to_float<float>(need(4), n, m.slope, m.intercept, out); break;
+    case gdcm::PixelFormat::FLOAT64: to_float<double>(need(8), n, m.slope, m.intercept, out); break;
     default:
-      throw InputError(h.file + ": unsupported pixel format " + std::string(pf.GetScalarTypeAsString()));
+      throw InputError(h.file + ": unsupported pixel format " + std::string(d.pf.GetScalarTypeAsString()));
+  }
+  return out;
+}
+
+// ---- Enhanced multi-frame: the frames' geometry from the functional groups (in the scan child) ----
+
+std::string element_text(const gdcm::DataSet& ds, const gdcm::Tag& t) {
+  if (!ds.FindDataElement(t)) return {};
+  const gdcm::ByteValue* bv = ds.GetDataElement(t).GetByteValue();
+  return bv ? std::string(bv->GetPointer(), bv->GetLength()) : std::string();
+}
+
+// The value `tag` in the first item of the sequence `seq` of `ds`; "" when absent.
+std::string group_value(const gdcm::DataSet& ds, const gdcm::Tag& seq, const gdcm::Tag& tag) {
+  if (!ds.FindDataElement(seq)) return {};
+  gdcm::SmartPointer<gdcm::SequenceOfItems> sq = ds.GetDataElement(seq).GetValueAsSQ();
+  if (!sq || sq->GetNumberOfItems() < 1) return {};
+  return element_text(sq->GetItem(1).GetNestedDataSet(), tag);
+}
+
+// Per frame, the scan values (kScanTags order) with the frame's position, orientation, spacing, thickness and
+// rescale from its per-frame groups, else the shared groups, else the top level. Empty when the object has no
+// per-frame groups.
+std::vector<TagValues> frame_values(const std::string& file, const TagValues& top) {
+  gdcm::Reader reader;
+  reader.SetFileName(file.c_str());
+  if (!reader.ReadUpToTag(gdcm::Tag(0x7fe0, 0x0010))) return {};
+  const gdcm::DataSet& ds = reader.GetFile().GetDataSet();
+  if (!ds.FindDataElement(kPerFrameGroups)) return {};
+  gdcm::SmartPointer<gdcm::SequenceOfItems> per = ds.GetDataElement(kPerFrameGroups).GetValueAsSQ();
+  gdcm::SmartPointer<gdcm::SequenceOfItems> shared_sq;
+  if (ds.FindDataElement(kSharedGroups)) shared_sq = ds.GetDataElement(kSharedGroups).GetValueAsSQ();
+  if (!per) return {};
+  const gdcm::DataSet empty;
+  const gdcm::DataSet& shared = shared_sq && shared_sq->GetNumberOfItems() > 0 ? shared_sq->GetItem(1).GetNestedDataSet()
+                                                                              : empty;
+  std::vector<TagValues> out;
+  for (gdcm::SequenceOfItems::SizeType k = 1; k <= per->GetNumberOfItems(); ++k) {
+    const gdcm::DataSet& f = per->GetItem(k).GetNestedDataSet();
+    TagValues v(top.begin(), top.begin() + long(kScanTagCount));
+    auto pick = [&](std::size_t at, const gdcm::Tag& seq, const gdcm::Tag& tag) {
+      std::string x = group_value(f, seq, tag);
+      if (x.empty()) x = group_value(shared, seq, tag);
+      if (!x.empty()) v[at] = x;
+    };
+    pick(5, kPlanePositionSeq, kPosition);
+    pick(6, kPlaneOrientationSeq, kOrientation);
+    pick(4, kPixelMeasuresSeq, kPixelSpacing);
+    pick(9, kPixelMeasuresSeq, kThickness);
+    pick(7, kValueTransformSeq, kSlope);
+    pick(8, kValueTransformSeq, kIntercept);
+    out.push_back(std::move(v));
   }
   return out;
 }
@@ -265,9 +367,11 @@ constexpr char kTags = 'T';      // index, kScanTagCount strings: a DICOM file's
 constexpr char kNotDicom = 'N';  // index: GDCM does not read it as DICOM
 constexpr char kUnreadable = 'U';  // index, reason: GDCM threw on it
 constexpr char kPixels = 'P';    // index, floats: a decoded slice, already mapped
+constexpr char kFrames = 'F';    // index, frame count, kScanTagCount strings per frame: a multi-frame's geometry
 
 struct ScanResult {
   std::vector<TagValues> tags;  // per file; empty = not a DICOM image file
+  std::vector<std::vector<TagValues>> frames;  // per file: per-frame values of an enhanced multi-frame object
   std::vector<std::string> not_dicom;
   std::vector<std::pair<std::string, std::string>> unreadable;  // file, why
 };
@@ -279,6 +383,7 @@ ScanResult scan_isolated(const std::string& folder, const std::vector<std::strin
   const std::size_t tag_count = kScanTagCount + (identity ? kIdentityTagCount : 0);
   ScanResult r;
   r.tags.resize(files.size());
+  r.frames.resize(files.size());
   std::size_t start = 0;
   int crashes = 0;
   IsolationLimits limits;
@@ -308,6 +413,22 @@ ScanResult scan_isolated(const std::string& folder, const std::vector<std::strin
           if (identity)
             for (const gdcm::Tag& tag : kIdentityTags) put(tag);
           out.send(kTags, b.view());
+          const char* nf = scanner.GetValue(file, kNumberOfFrames);
+          if (nf && std::atoi(nf) > 1) {
+            TagValues top;
+            for (const gdcm::Tag& tag : kScanTags) {
+              const char* v = scanner.GetValue(file, tag);
+              top.push_back(v ? v : "");
+            }
+            const std::vector<TagValues> fv = frame_values(files[i], top);
+            if (!fv.empty()) {
+              Bytes fb;
+              fb.put(std::uint64_t(i)).put(std::uint64_t(fv.size()));
+              for (const TagValues& v : fv)
+                for (const std::string& x : v) fb.put_string(x);
+              out.send(kFrames, fb.view());
+            }
+          }
         } catch (const std::bad_alloc&) {
           out.send(kUnreadable, Bytes().put(std::uint64_t(i)).put_string("GDCM ran out of memory reading it "
                                                                           "(a corrupt element length?)").view());
@@ -327,6 +448,12 @@ ScanResult scan_isolated(const std::string& folder, const std::vector<std::strin
         TagValues v(tag_count);
         for (std::string& x : v) x = in.get_string();
         r.tags[i] = std::move(v);
+      } else if (kind == kFrames) {
+        const auto n = std::size_t(in.get<std::uint64_t>());
+        std::vector<TagValues> fv(n, TagValues(kScanTagCount));
+        for (TagValues& v : fv)
+          for (std::string& x : v) x = in.get_string();
+        r.frames[i] = std::move(fv);
       }
     };
     const ChildOutcome outcome = run_isolated(work, on_message, limits);
@@ -420,6 +547,23 @@ Volume load_dicom_files(const std::string& folder, const std::vector<std::string
   std::vector<std::string> not_dicom = scanned.not_dicom, not_slices;
   for (std::size_t i = 0; i < files.size(); ++i) {
     if (scanned.tags[i].empty()) continue;
+    if (!scanned.frames[i].empty()) {
+      // An enhanced multi-frame object: one slice per frame, placed by its functional groups.
+      bool ok = true;
+      std::vector<SliceHeader> frames;
+      for (std::size_t k = 0; k < scanned.frames[i].size() && ok; ++k) {
+        TagValues v = scanned.frames[i][k];
+        v.insert(v.end(), scanned.tags[i].begin() + long(kScanTagCount), scanned.tags[i].end());  // identity
+        SliceHeader h;
+        ok = read_header(files[i], v, h);
+        h.frame = int(k);
+        frames.push_back(std::move(h));
+      }
+      if (!ok) not_slices.push_back(files[i]);
+      else
+        for (SliceHeader& h : frames) series[h.uid].push_back(std::move(h));
+      continue;
+    }
     SliceHeader h;
     if (!read_header(files[i], scanned.tags[i], h)) not_slices.push_back(files[i]);
     else series[h.uid].push_back(std::move(h));
@@ -464,6 +608,11 @@ Volume load_dicom_files(const std::string& folder, const std::vector<std::string
     chosen = &series.begin()->second;
   }
   const std::vector<SliceHeader>& slices = *chosen;
+  for (const SliceHeader& h : slices)
+    if (h.mosaic)
+      throw InputError(folder + ": " + name_of(h.file) + " is a Siemens mosaic (ImageType MOSAIC: several slices tiled "
+                       "in one image); focusdvr does not split mosaics. Convert the series first, e.g. with dcm2niix, "
+                       "and open the NIfTI file");
   check_consistent(slices, folder);
 
   const SliceHeader& first = slices.front();
@@ -499,7 +648,7 @@ Volume load_dicom_files(const std::string& folder, const std::vector<std::string
     mappings.push_back(resolve_mapping(options, h.slope, h.intercept, is_ct, folder));
     units = mappings.back().units;
     DicomSlice s;
-    s.file = name_of(h.file);
+    s.file = name_of(h.file) + (h.frame >= 0 ? " frame " + std::to_string(h.frame + 1) : std::string());
     s.position = {h.position[0], h.position[1], h.position[2]};
     stack.slices.push_back(std::move(s));
   }

@@ -566,7 +566,7 @@ class SqliteStudyStore final : public StudyStore {
       fsync_path(dir, true);
       if (new_series) fsync_path(cfg_.root + "/studies/" + m.study_uid, true);
       if (new_study) fsync_path(cfg_.root + "/studies", true);
-      fsync_path(cfg_.root + "/incoming", true);
+      // incoming/ itself is not fsynced: if its entry's removal were lost, a stale name there is removed at open.
     } catch (const std::exception& e) {
       std::error_code ec;
       fs::remove(tmp, ec);
