@@ -1,6 +1,6 @@
 // The study store: files in root/studies/<StudyInstanceUID>/<SeriesInstanceUID>/<SOPInstanceUID>.dcm, an index
 // in root/index.db (SQLite, WAL, synchronous=FULL), partial writes only ever in root/incoming/ (cleared at open),
-// and the once-at-arrival parse of each ready series in root/cache/<SeriesInstanceUID>.nii.
+// and the once-at-arrival parse of each ready series in root/cache/<SeriesInstanceUID>.vol.
 //
 // Order of an add: write root/incoming/<random>.part, fsync it, rename into the series folder, fsync that folder
 // (and its parents when they were just made), then commit the index row. Only then is the instance reported
@@ -28,6 +28,7 @@
 #include <spdlog/spdlog.h>
 
 #include "platform/error.h"
+#include "platform/io/value_mapping.h"
 #include "platform/store/instance_header.h"
 
 namespace fdvr::store {
@@ -251,20 +252,21 @@ class SqliteStudyStore final : public StudyStore {
     if (progress) progress(0.0);
     Volume v;
     const std::string cache = cache_path(uid);
-    std::error_code ec;
+    // The parse from arrival serves the default mapping; other mappings and the patient identity (never cached)
+    // come from the files.
     const bool plain = options.mapping == "auto" && !options.read_patient_identity;
-    const auto cache_time = fs::last_write_time(cache, ec);
-    if (plain && !ec && s->state == SeriesState::Ready && cache_is_current(*s, cache)) {
-      LoadOptions o = options;
-      o.mapping = "hu";  // the cache holds the values as the DICOM loader mapped them
-      v = load_volume(cache, o);
-      v.units = cache_units(uid);
-      v.format = "DICOM";
-      v.modality = s->modality;
-      v.series_uid = uid;
-      v.source = s->folder;
-      (void)cache_time;
-    } else {
+    if (plain && s->state == SeriesState::Ready && cache_is_current(*s, cache)) {
+      try {
+        v = read_volume_cache(cache);
+        check_grid_size(v.dims.x, v.dims.y, v.dims.z, options.max_bytes, s->folder);
+        v.series_uid = uid;
+        v.source = s->folder;
+      } catch (const InputError& e) {
+        spdlog::warn("{}; reading the series from its files", e.what());
+        v = Volume();
+      }
+    }
+    if (v.voxels.empty()) {
       LoadOptions o = options;
       o.series_uid = uid;
       v = load_volume(s->folder, o);
@@ -390,11 +392,7 @@ class SqliteStudyStore final : public StudyStore {
   std::string series_dir(const std::string& study, const std::string& series) const {
     return cfg_.root + "/studies/" + study + "/" + series;
   }
-  std::string cache_path(const std::string& series) const { return cfg_.root + "/cache/" + series + ".nii"; }
-  std::string cache_units(const std::string& series) const {
-    std::error_code ec;
-    return fs::exists(cfg_.root + "/cache/" + series + ".raw", ec) ? "raw" : "HU";
-  }
+  std::string cache_path(const std::string& series) const { return cfg_.root + "/cache/" + series + ".vol"; }
   bool cache_is_current(const SeriesInfo& s, const std::string& cache) const {
     struct stat st {};
     if (::stat(cache.c_str(), &st) != 0) return false;
@@ -491,10 +489,7 @@ class SqliteStudyStore final : public StudyStore {
       throw;
     }
     std::error_code ec;
-    for (const std::string& s : series) {
-      fs::remove(cache_path(s), ec);
-      fs::remove(cfg_.root + "/cache/" + s + ".raw", ec);
-    }
+    for (const std::string& s : series) fs::remove(cache_path(s), ec);
     fs::remove_all(cfg_.root + "/studies/" + study_uid, ec);
     return true;
   }

@@ -26,25 +26,29 @@ TOML
 "$BUILD/app/focusdvr-dicom" --config "$TMP/kiosk.toml" listen 2> "$TMP/listen.log" &
 LISTENER=$!
 until grep -q listening "$TMP/listen.log"; do sleep 0.05; done
-sync; echo 3 > /proc/sys/vm/drop_caches 2>/dev/null || true   # cold files where allowed (root)
 t0=$(now)
 storescu -aet STORESCU -aec FOCUSDVR 127.0.0.1 "$PORT" "$TMP"/src/*.dcm
 t1=$(now)
-CACHE="$TMP/store/cache/$SERIES.nii"
+CACHE="$TMP/store/cache/$SERIES.vol"
 until [ -f "$CACHE" ]; do sleep 0.02; done
 t3=$(now)
 kill $LISTENER; wait $LISTENER || true
 # "ready" is logged by the store when the settle time has passed; its timestamp (spdlog, ms) gives t2.
 t2=$(grep -m1 "series $SERIES ready" "$TMP/listen.log" | sed -E 's/^\[([^]]+)\].*/\1/' | xargs -I{} date -d {} +%s.%N)
+# Twice: the first run reads files the page cache may not hold, the second finds them there (both reported).
 OPEN=$("$BUILD/app/bench/focusdvr-bench-intake" --store "$TMP/store" --series "$SERIES" 2>/dev/null)
+OPEN_WARM=$("$BUILD/app/bench/focusdvr-bench-intake" --store "$TMP/store" --series "$SERIES" 2>/dev/null)
 FOLDER=$(dirname "$(ls "$TMP"/store/studies/*/"$SERIES"/*.dcm | head -1)")
 mkdir -p "$TMP/nii"
 d0=$(now); dcm2niix -z n -o "$TMP/nii" -f ref "$FOLDER" > /dev/null; d1=$(now)
-d2=$(now); dcm2niix -z y -o "$TMP/nii" -f refgz "$FOLDER" > /dev/null; d3=$(now)
+d2=$(now); dcm2niix -z n -o "$TMP/nii" -f ref2 "$FOLDER" > /dev/null; d3=$(now)
 echo "N=$N slices, $(nproc) cores, $(date -u +%Y-%m-%dT%H:%MZ)"
 printf 'first C-STORE -> last ack:        %6.2f s (%d instances, %s)\n' "$(echo "$t1 - $t0" | bc)" "$N" "$(du -sh "$TMP/src" | cut -f1)"
 printf 'first C-STORE -> ready:           %6.2f s (settle time %s s included)\n' "$(echo "$t2 - $t0" | bc)" "$SETTLE"
 printf 'first C-STORE -> parsed once:     %6.2f s\n' "$(echo "$t3 - $t0" | bc)"
 echo "open -> first frame (512x512, CPU):"
 echo "$OPEN"
-printf 'dcm2niix on the same files:       %6.2f s (.nii), %6.2f s (.nii.gz)\n' "$(echo "$d1 - $d0" | bc)" "$(echo "$d3 - $d2" | bc)"
+echo "again (warm page cache):"
+echo "$OPEN_WARM"
+printf 'dcm2niix on the same files:       %6.2f s, again %6.2f s (full conversion to an uncompressed .nii)\n' \
+  "$(echo "$d1 - $d0" | bc)" "$(echo "$d3 - $d2" | bc)"

@@ -181,7 +181,7 @@ TEST(StudyStore, OpeningAReadySeriesReadsTheParseFromArrivalWithTheSameVoxels) {
   ASSERT_TRUE(s->mark_ready(uid));
   const Volume reference = load_volume(s->series_by_uid(uid)->folder);
   ASSERT_TRUE(parse_once(*s, *s->series_by_uid(uid)));
-  EXPECT_TRUE(fs::exists(s->config().root + "/cache/" + uid + ".nii"));
+  EXPECT_TRUE(fs::exists(s->config().root + "/cache/" + uid + ".vol"));
   std::vector<double> progress;
   const Volume fast = s->load_series(uid, {}, [&](double f) { progress.push_back(f); });
   EXPECT_EQ(fast.source, reference.source);
@@ -197,6 +197,36 @@ TEST(StudyStore, OpeningAReadySeriesReadsTheParseFromArrivalWithTheSameVoxels) {
   }
   ASSERT_FALSE(progress.empty());
   EXPECT_EQ(progress.back(), 1.0);
+}
+
+// The cache file itself: int16 when the values allow it, float32 otherwise, same grid either way; damage is refused.
+TEST(StudyStore, VolumeCacheKeepsVoxelsGridAndUnits) {
+  test::TempDir tmp;
+  Volume v;
+  v.dims = {3, 2, 2};
+  v.index_to_patient.A = Mat3{{{0.5f, 0, 0.1f}, {0, 0.7f, 0}, {0, 0.2f, 2.5f}}};
+  v.index_to_patient.t = {-10.25f, 3.5f, 99.125f};
+  v.units = "HU";
+  v.modality = "CT";
+  v.voxels = {-1024, 0, 1, 2, 3000, -5, 7, 8, 9, 10, 11, 12};
+  std::uintmax_t int16_size = 0;
+  for (const bool integral : {true, false}) {
+    if (!integral) v.voxels[4] = 3000.5f;
+    const std::string f = tmp.file(integral ? "a.vol" : "b.vol");
+    write_volume_cache(v, f);
+    if (integral) int16_size = fs::file_size(f);
+    else EXPECT_EQ(fs::file_size(f), int16_size + 12 * 2 + 2);  // 2 bytes a voxel more ("float32" vs "int16")
+    const Volume r = read_volume_cache(f);
+    EXPECT_TRUE(r.voxels == v.voxels);
+    EXPECT_EQ(r.units, "HU");
+    EXPECT_EQ(r.modality, "CT");
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(r.index_to_patient.t[i], v.index_to_patient.t[i]);
+      for (int j = 0; j < 3; ++j) EXPECT_EQ(r.index_to_patient.A.m[i][j], v.index_to_patient.A.m[i][j]);
+    }
+    fs::resize_file(f, fs::file_size(f) - 3);
+    EXPECT_THAT(test::input_error_message([&] { read_volume_cache(f); }), ::testing::HasSubstr("truncated"));
+  }
 }
 
 }  // namespace

@@ -55,6 +55,50 @@ TEST(KioskConfig, ErrorsNameTheKey) {
   EXPECT_NE(error_of("[hud\nvisible = true\n").find("kiosk.toml:1"), std::string::npos);  // TOML syntax
 }
 
+// [store], [dicom], [pacs], [import]: the intake. The shipped file states the defaults.
+TEST(KioskConfig, IntakeSectionsAreReadAndStrictlyChecked) {
+  const KioskConfig shipped = load_kiosk_config(std::string(FOCUSDVR_SOURCE_DIR) + "/config/kiosk/kiosk.toml");
+  const KioskConfig none = parse_kiosk_config("", "k.toml");
+  EXPECT_EQ(shipped.intake.transfer_syntaxes, none.intake.transfer_syntaxes);
+  EXPECT_EQ(shipped.intake.ae_title, "FOCUSDVR");
+  EXPECT_FALSE(shipped.intake.listen);
+  EXPECT_TRUE(shipped.intake.store_folder.empty());
+  EXPECT_EQ(none.intake.transfer_syntaxes.size(), 8u);  // uncompressed and every lossless syntax
+
+  const KioskConfig c = parse_kiosk_config(
+      "[store]\nfolder = \"/var/lib/focusdvr/studies\"\nquota_mb = 2000\nsettle_s = 5\n"
+      "[dicom]\nlisten = true\nae_title = \"READ1\"\nport = 4006\nallowed_calling_aes = [\"PACS\", \"CD_IMPORT\"]\n"
+      "transfer_syntaxes = [\"explicit-little\", \"jpeg2000\"]\n[pacs]\nae_title = \"PACS\"\nhost = \"10.0.0.5\"\n"
+      "port = 104\n[import]\nwatch_folder = \"/srv/drop\"\n",
+      "k.toml");
+  EXPECT_EQ(c.intake.store_folder, "/var/lib/focusdvr/studies");
+  EXPECT_EQ(c.intake.quota_mb, 2000);
+  EXPECT_EQ(c.intake.settle_s, 5);
+  EXPECT_TRUE(c.intake.listen);
+  EXPECT_EQ(c.intake.ae_title, "READ1");
+  EXPECT_EQ(c.intake.port, 4006);
+  EXPECT_EQ(c.intake.allowed_calling_aes, (std::vector<std::string>{"PACS", "CD_IMPORT"}));
+  EXPECT_EQ(c.intake.transfer_syntaxes, (std::vector<std::string>{"explicit-little", "jpeg2000"}));
+  EXPECT_EQ(c.intake.pacs_host, "10.0.0.5");
+  EXPECT_EQ(c.intake.watch_folder, "/srv/drop");
+
+  auto has = [](const std::string& text, const std::string& want) {
+    return error_of(text).find(want) != std::string::npos;
+  };
+  EXPECT_TRUE(has("[dicom]\nae_title = \"THIS-AE-TITLE-IS-TOO-LONG\"\n", "dicom.ae_title"));
+  EXPECT_TRUE(has("[dicom]\nae_title = \"A\\\\B\"\n", "dicom.ae_title"));
+  EXPECT_TRUE(has("[dicom]\nport = 0\n", "dicom.port"));
+  EXPECT_TRUE(has("[dicom]\ntransfer_syntaxes = [\"jpeg-xl\"]\n", "unknown transfer syntax \"jpeg-xl\""));
+  EXPECT_TRUE(has("[dicom]\ntransfer_syntaxes = []\n", "dicom.transfer_syntaxes"));
+  EXPECT_TRUE(has("[dicom]\nallowed_calling_aes = [\"\"]\n", "dicom.allowed_calling_aes"));
+  EXPECT_TRUE(has("[dicom]\nallowed_calling_aes = \"PACS\"\n", "dicom.allowed_calling_aes"));
+  EXPECT_TRUE(has("[store]\nfolder = \"/s\"\n[dicom]\nlisten = true\n", "dicom.allowed_calling_aes"));
+  EXPECT_TRUE(has("[dicom]\nlisten = true\nallowed_calling_aes = [\"*\"]\n", "store.folder"));
+  EXPECT_TRUE(has("[store]\nquota_mb = -1\n", "store.quota_mb"));
+  EXPECT_TRUE(has("[pacs]\nport = 70000\n", "pacs.port"));
+  EXPECT_TRUE(has("[pacs]\naetitle = \"X\"\n", "pacs.aetitle"));  // misspelt key
+}
+
 TEST(StateFile, AtomicWriteRoundTripsAndLeavesNoTemporary) {
   const std::string path = ::testing::TempDir() + "/kiosk_state_" + std::to_string(getpid()) + ".toml";
   SavedState s{"scene.toml", {{"camera.yaw", 42.5}, {"aperture", 3}}};
