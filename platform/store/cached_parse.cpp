@@ -2,6 +2,7 @@
 // resample), kept in root/cache/<SeriesInstanceUID>.vol so that opening the series reads one file. The format is
 // ours and minimal: a text header (dims, the index-to-patient affine, units, modality) and the voxels as int16 when
 // every value is an integer in range (the usual CT in HU: half the bytes of float), else float32.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -87,9 +88,15 @@ Volume read_volume_cache(const std::string& path) {
     fail("has invalid dimensions");
   v.voxels.resize(v.voxel_count());
   if (encoding == "int16") {
-    std::vector<std::int16_t> s(v.voxels.size());
-    if (std::fread(s.data(), 2, s.size(), f) != s.size()) fail("is truncated");
-    for (std::size_t i = 0; i < s.size(); ++i) v.voxels[i] = float(s[i]);
+    // In chunks: no second whole-volume buffer to allocate and fault in.
+    std::vector<std::int16_t> s(std::size_t(1) << 21);
+    for (std::size_t at = 0; at < v.voxels.size();) {
+      const std::size_t n = std::min(s.size(), v.voxels.size() - at);
+      if (std::fread(s.data(), 2, n, f) != n) fail("is truncated");
+      float* out = v.voxels.data() + at;
+      for (std::size_t i = 0; i < n; ++i) out[i] = float(s[i]);
+      at += n;
+    }
   } else if (encoding == "float32") {
     if (std::fread(v.voxels.data(), 4, v.voxels.size(), f) != v.voxels.size()) fail("is truncated");
   } else {

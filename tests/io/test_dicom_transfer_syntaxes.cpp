@@ -26,6 +26,8 @@ struct Syntax {
   const char* name;
 };
 
+void PrintTo(const Syntax& s, std::ostream* os) { *os << s.name; }
+
 class CompressedSeries : public ::testing::TestWithParam<Syntax> {};
 
 std::string gdcmconv() {
