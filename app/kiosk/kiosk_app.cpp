@@ -634,6 +634,10 @@ int Kiosk::run() {
   std::vector<std::string> warnings;
   for (const std::string& l : jetson_report(&warnings)) spdlog::info("{}", l);
   for (const std::string& w : warnings) spdlog::warn("{}", w);
+  // The storage SCP a PACS pushes to, into the study store (dicom.listen). Not in study mode: a reader study is
+  // blinded and shows only its cases. Stopped when run() returns.
+  std::shared_ptr<void> storage_scp;
+  if (cfg_.intake.listen && opt_.study_path.empty()) storage_scp = start_storage_scp(cfg_.intake);
 
   renderer_->start_present(parse_present_mode(opt_.present));
   hud_visible_ = cfg_.hud_visible && (!mode_ || mode_->hud_allowed());  // readers see only the case

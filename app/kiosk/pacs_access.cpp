@@ -36,4 +36,32 @@ PacsAccess make_pacs_access(const IntakeConfig& c, bool show_patient) {
   return a;
 }
 
+namespace {
+// The store and the SCP receiving into it, stopped in that order's reverse (the SCP first).
+struct RunningScp {
+  std::unique_ptr<store::StudyStore> store;
+  std::unique_ptr<dicomnet::StorageScp> scp;
+  ~RunningScp() { scp.reset(); }
+};
+}  // namespace
+
+std::shared_ptr<void> start_storage_scp(const IntakeConfig& c) {
+  auto r = std::make_shared<RunningScp>();
+  store::StoreConfig sc;
+  sc.root = c.store_folder;
+  sc.settle_s = c.settle_s;
+  sc.quota_bytes = std::uint64_t(c.quota_mb * 1048576.0);
+  sc.keep_free_bytes = std::uint64_t(c.keep_free_mb * 1048576.0);
+  r->store = store::StudyStore::open(sc);
+  dicomnet::ScpConfig dc;
+  dc.ae_title = c.ae_title;
+  dc.port = c.port;
+  dc.allowed_calling_aes = c.allowed_calling_aes;
+  dc.transfer_syntaxes = c.transfer_syntaxes;
+  dc.timeout_s = c.timeout_s;
+  r->scp = std::make_unique<dicomnet::StorageScp>(dc, *r->store);
+  r->scp->start();
+  return r;
+}
+
 }  // namespace fdvr

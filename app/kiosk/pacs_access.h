@@ -3,11 +3,17 @@
 // functions when no PACS is configured ([pacs] ae_title) or this build has no DICOM networking.
 #pragma once
 
+#include <memory>
+
 #include "browser_mode.h"
 #include "kiosk_config.h"
 
 namespace fdvr {
 
 PacsAccess make_pacs_access(const IntakeConfig& intake, bool show_patient);
+
+// The storage SCP of `intake` (dicom.listen) running into the study store until the handle is released.
+// InputError when this build has no DICOM networking.
+std::shared_ptr<void> start_storage_scp(const IntakeConfig& intake);
 
 }  // namespace fdvr
