@@ -55,8 +55,11 @@ struct PacketFrame {
 };
 
 // Whether the packet caster renders this frame (else the reference caster does): full focus without shading or
-// FBCC, on a volume whose 16-bit copy fits 32-bit offsets, unless the scene asks for the reference path.
-bool packet_caster_renders(const RenderParams& p, const KernelVariant& variant, const Volume16& vol);
+// FBCC, on a volume whose 16-bit copy fits 32-bit offsets and whose direct-table bins are no wider than the baked
+// table's entries (true whenever the table covers the volume's value range, as build_transfer_table makes it),
+// unless the scene asks for the reference path.
+bool packet_caster_renders(const RenderParams& p, const KernelVariant& variant, const Volume16& vol,
+                           const TransferTableView& tf);
 
 // Renders the pixels [x0, x1) x [y0, y1) (clipped to the image); returns the ray steps taken (the reference's
 // RenderStats.steps: sampled steps, not skipped ones). Threads take such tiles dynamically.

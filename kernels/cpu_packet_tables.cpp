@@ -90,12 +90,14 @@ std::string packet_caster_target() { return "none (built without Highway)"; }
 std::vector<int64_t> packet_caster_targets() { return {}; }
 #endif
 
-bool packet_caster_renders(const RenderParams& p, const KernelVariant& variant, const Volume16& vol) {
+bool packet_caster_renders(const RenderParams& p, const KernelVariant& variant, const Volume16& vol,
+                           const TransferTableView& tf) {
 #if !defined(FOCUSDVR_HAVE_HWY)
   return false;
 #endif
+  const float bin_width = float(1 << kDirectTableShift) / vol.scale, entry_width = 1.f / tf.inv_dv;
   return !p.cpu_reference_path && vol.fits && variant.sampling == KernelSampling::None && !variant.shading &&
-         p.fbcc == FbccMode::None;
+         p.fbcc == FbccMode::None && bin_width <= entry_width * 1.0001f;
 }
 
 }  // namespace fdvr

@@ -71,7 +71,7 @@ class CpuRenderer final : public Renderer {
       volume16_.build(*volume_);
       volume16_built_ = true;
     }
-    if (volume16_built_ && packet_caster_renders(p, variant, volume16_)) {
+    if (volume16_built_ && packet_caster_renders(p, variant, volume16_, tf)) {
       const uint64_t steps = render_packets(p, tf, skip);
       if (stats) {
         stats->rays = uint64_t(W) * uint64_t(H);

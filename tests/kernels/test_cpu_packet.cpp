@@ -139,6 +139,31 @@ TEST(CpuPacketCaster, SceneKeySelectsTheCaster) {
       << "the key must change the caster (the packet caster's 16-bit quantization shows in the last bits)";
 }
 
+// A transfer table baked over a narrower range than the volume's values has entries finer than the direct table's
+// bins over the volume's range: the reference caster must render such a frame (bit-identical to asking for it).
+TEST(CpuPacketCaster, FallsBackWhereItsBinsWouldBeCoarserThanTheTable) {
+  Volume v = test::two_blocks();  // values in [-1.4, 2.4]: bins of 9.3e-4
+  Scene s = parse_scene_text(apply_overrides(test::kTwoBlocksScene, {"effects.dof=\"off\""}), "t");
+  const RenderParams p = build_render_params(s, v);
+  auto both = [&](const TransferTable& t, Image& fast, Image& ref) {
+    auto r = make_renderer(Backend::Cpu);
+    r->set_volume(v);
+    r->set_transfer(t);
+    r->render(p, false);
+    r->read_image(fast);
+    RenderParams q = p;
+    q.cpu_reference_path = true;
+    r->render(q, false);
+    r->read_image(ref);
+  };
+  Image fast, ref;
+  both(bake(s.tf, -1.5f, 2.5f, 4096), fast, ref);  // entries of 9.8e-4: the packet caster renders
+  EXPECT_FALSE(test::bit_identical(fast, ref));
+  EXPECT_LE(max_abs_diff(fast, ref), kMaxDiff);
+  both(bake(s.tf, -1.5f, -0.5f, 4096), fast, ref);  // entries of 2.4e-4: finer than the bins, reference caster
+  EXPECT_TRUE(test::bit_identical(fast, ref));
+}
+
 // The scans the CPU-vs-VTK comparison uses, with the bench's transfer functions, at 0.5 mm.
 std::string bench_scene(const std::string& name) {
   std::ifstream f(std::string(FOCUSDVR_SOURCE_DIR) + "/app/bench/scenes/" + name + ".toml");
