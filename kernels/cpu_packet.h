@@ -65,10 +65,10 @@ bool packet_caster_renders(const RenderParams& p, const KernelVariant& variant, 
 // RenderStats.steps: sampled steps, not skipped ones). Threads take such tiles dynamically.
 uint64_t render_packet_tile(const PacketFrame& f, int x0, int y0, int x1, int y1);
 
-// The SIMD target the dispatcher picks on this machine ("AVX3", "AVX2", "EMU128", ...), for the device name.
+// The SIMD target the dispatcher picks on this machine ("AVX3", "AVX2", "SSE4", "SCALAR", "NEON", ...).
 std::string packet_caster_target();
-// The Highway targets (bits of HWY_TARGETS) compiled here that this machine runs, best last or first as Highway
-// orders them; for tests that run every one (hwy::SetSupportedTargetsForTest). Empty without Highway.
+// The Highway targets (bits of HWY_TARGETS) compiled here that this machine runs, best first; for tests that run
+// every one (hwy::SetSupportedTargetsForTest). Empty without Highway.
 std::vector<int64_t> packet_caster_targets();
 
 }  // namespace fdvr

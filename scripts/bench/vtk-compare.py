@@ -371,7 +371,8 @@ def main():
                         "wall_ratio_median_of_rounds": statistics.median(wr), "wall_ratio_best": min(ours) / min(wall),
                         "cpu_ratio_median_of_rounds": statistics.median(cr)}
         m = s["summary"]
-        print(f"| {name} | {m['vtk_wall_ms_median']:.1f} / {m['vtk_wall_ms_min']:.1f} | {m['vtk_cast_ms_median']:.1f} | "
+        print(f"| {name} | {m['vtk_wall_ms_median']:.1f} / {m['vtk_wall_ms_min']:.1f} | "
+              f"{m['vtk_cast_ms_median']:.1f} | "
               f"{m['focusdvr_ms_median']:.1f} / {m['focusdvr_ms_min']:.1f} | "
               f"{', '.join(f'{x:.2f}' for x in wr)} ({m['wall_ratio_median_of_rounds']:.2f}) | "
               f"{m['wall_ratio_best']:.2f} | {m['vtk_cpu_ms_median']:.1f} | {m['focusdvr_cpu_ms_median']:.1f} | "

@@ -101,7 +101,8 @@ TEST(CpuPacketCaster, EveryCompiledTargetMatchesTheReference) {
     EXPECT_EQ(packet_caster_target(), std::string(hwy::TargetName(t)));
     compare_scene("phantom", test::kSmallAngio, {"effects.dof=\"off\""});
     compare_scene("phantom, odd size, no skipping", test::kSmallAngio,
-                  {"effects.dof=\"off\"", "quality.width=37", "quality.height=23", "quality.empty_space_skipping=false"});
+                  {"effects.dof=\"off\"", "quality.width=37", "quality.height=23",
+                   "quality.empty_space_skipping=false"});
   }
   hwy::SetSupportedTargetsForTest(0);
 #endif
