@@ -21,6 +21,10 @@
 namespace fdvr {
 namespace {
 
+// Built without Highway there is no packet caster: every frame is the reference caster's, nothing to compare.
+#define SKIP_WITHOUT_PACKET_CASTER() \
+  if (packet_caster_targets().empty()) GTEST_SKIP() << "built without Highway: no packet caster"
+
 constexpr double kMaxDiff = 0.01;   // one image channel, any pixel (measured: at most 0.006)
 constexpr double kMaxRmse = 0.0005;  // over RGB (measured: at most 0.00014)
 constexpr double kStepSlack = 0.002;
@@ -84,14 +88,16 @@ void phantom_cases() {
   compare_volume("two blocks", test::two_blocks(), test::kTwoBlocksScene, {"effects.dof=\"off\""});
 }
 
-TEST(CpuPacketCaster, MatchesTheReferenceOnPhantoms) { phantom_cases(); }
+TEST(CpuPacketCaster, MatchesTheReferenceOnPhantoms) {
+  SKIP_WITHOUT_PACKET_CASTER();
+  phantom_cases();
+}
 
 // The packet caster must agree with the reference on every target this machine runs, not only the one the
-// dispatcher picks (AVX-512 here, AVX2 or the 128-bit baseline on other machines).
+// dispatcher picks (AVX-512 here; AVX2, SSE4, scalar or NEON elsewhere).
 TEST(CpuPacketCaster, EveryCompiledTargetMatchesTheReference) {
-#if !defined(FOCUSDVR_HAVE_HWY)
-  GTEST_SKIP() << "built without Highway: no packet caster";
-#else
+  SKIP_WITHOUT_PACKET_CASTER();
+#if defined(FOCUSDVR_HAVE_HWY)
   const std::vector<int64_t> targets = packet_caster_targets();
   ASSERT_FALSE(targets.empty());
   for (int64_t t : targets) {
@@ -111,6 +117,7 @@ TEST(CpuPacketCaster, EveryCompiledTargetMatchesTheReference) {
 // Skipping drops only samples the reference composites with opacity exactly 0; the direct table keeps those at 0
 // too (DirectTable::build), so skipping never changes the packet caster's image either.
 TEST(CpuPacketCaster, EmptySpaceSkippingNeverChangesItsImage) {
+  SKIP_WITHOUT_PACKET_CASTER();
   for (std::vector<std::string> o : {std::vector<std::string>{"effects.dof=\"off\""},
                                      {"effects.dof=\"off\"", "clip.crop_min=[0.2, 0.1, 0.3]"}}) {
     test::Rendered on = test::render_scene(test::kSmallAngio, o);
@@ -124,6 +131,7 @@ TEST(CpuPacketCaster, EmptySpaceSkippingNeverChangesItsImage) {
 // The scene key that selects the caster: the reference renders the reference path's image, a typo is an error
 // naming the key.
 TEST(CpuPacketCaster, SceneKeySelectsTheCaster) {
+  SKIP_WITHOUT_PACKET_CASTER();
   Scene s = parse_scene_text(std::string(test::kSmallAngio) + "", "t");
   EXPECT_EQ(s.quality.cpu_caster, "simd");
   try {
@@ -143,6 +151,7 @@ TEST(CpuPacketCaster, SceneKeySelectsTheCaster) {
 // A transfer table baked over a narrower range than the volume's values has entries finer than the direct table's
 // bins over the volume's range: the reference caster must render such a frame (bit-identical to asking for it).
 TEST(CpuPacketCaster, FallsBackWhereItsBinsWouldBeCoarserThanTheTable) {
+  SKIP_WITHOUT_PACKET_CASTER();
   Volume v = test::two_blocks();  // values in [-1.4, 2.4]: bins of 9.3e-4
   Scene s = parse_scene_text(apply_overrides(test::kTwoBlocksScene, {"effects.dof=\"off\""}), "t");
   const RenderParams p = build_render_params(s, v);
@@ -174,6 +183,7 @@ std::string bench_scene(const std::string& name) {
 }
 
 TEST(CpuPacketCaster, MatchesTheReferenceOnTheSharedScans) {
+  SKIP_WITHOUT_PACKET_CASTER();
   for (const std::string name : {"engine", "ct-angio-avm"}) {
     const std::string path = std::string(FOCUSDVR_SHARED_DATA) + "/nifti/" + name + ".nii.gz";
     if (!std::ifstream(path)) GTEST_SKIP() << path << " not found";
