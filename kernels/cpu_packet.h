@@ -55,17 +55,20 @@ struct PacketFrame {
 };
 
 // Whether the packet caster renders this frame (else the reference caster does): full focus without shading or
-// FBCC, on a volume whose 16-bit copy fits 32-bit offsets, unless the scene asks for the reference path.
-bool packet_caster_renders(const RenderParams& p, const KernelVariant& variant, const Volume16& vol);
+// FBCC, on a volume whose 16-bit copy fits 32-bit offsets and whose direct-table bins are no wider than the baked
+// table's entries (true whenever the table covers the volume's value range, as build_transfer_table makes it),
+// unless the scene asks for the reference path.
+bool packet_caster_renders(const RenderParams& p, const KernelVariant& variant, const Volume16& vol,
+                           const TransferTableView& tf);
 
 // Renders the pixels [x0, x1) x [y0, y1) (clipped to the image); returns the ray steps taken (the reference's
 // RenderStats.steps: sampled steps, not skipped ones). Threads take such tiles dynamically.
 uint64_t render_packet_tile(const PacketFrame& f, int x0, int y0, int x1, int y1);
 
-// The SIMD target the dispatcher picks on this machine ("AVX3", "AVX2", "EMU128", ...), for the device name.
+// The SIMD target the dispatcher picks on this machine ("AVX3", "AVX2", "SSE4", "SCALAR", "NEON", ...).
 std::string packet_caster_target();
-// The Highway targets (bits of HWY_TARGETS) compiled here that this machine runs, best last or first as Highway
-// orders them; for tests that run every one (hwy::SetSupportedTargetsForTest). Empty without Highway.
+// The Highway targets (bits of HWY_TARGETS) compiled here that this machine runs, best first; for tests that run
+// every one (hwy::SetSupportedTargetsForTest). Empty without Highway.
 std::vector<int64_t> packet_caster_targets();
 
 }  // namespace fdvr

@@ -21,6 +21,10 @@
 namespace fdvr {
 namespace {
 
+// Built without Highway there is no packet caster: every frame is the reference caster's, nothing to compare.
+#define SKIP_WITHOUT_PACKET_CASTER() \
+  if (packet_caster_targets().empty()) GTEST_SKIP() << "built without Highway: no packet caster"
+
 constexpr double kMaxDiff = 0.01;   // one image channel, any pixel (measured: at most 0.006)
 constexpr double kMaxRmse = 0.0005;  // over RGB (measured: at most 0.00014)
 constexpr double kStepSlack = 0.002;
@@ -84,14 +88,16 @@ void phantom_cases() {
   compare_volume("two blocks", test::two_blocks(), test::kTwoBlocksScene, {"effects.dof=\"off\""});
 }
 
-TEST(CpuPacketCaster, MatchesTheReferenceOnPhantoms) { phantom_cases(); }
+TEST(CpuPacketCaster, MatchesTheReferenceOnPhantoms) {
+  SKIP_WITHOUT_PACKET_CASTER();
+  phantom_cases();
+}
 
 // The packet caster must agree with the reference on every target this machine runs, not only the one the
-// dispatcher picks (AVX-512 here, AVX2 or the 128-bit baseline on other machines).
+// dispatcher picks (AVX-512 here; AVX2, SSE4, scalar or NEON elsewhere).
 TEST(CpuPacketCaster, EveryCompiledTargetMatchesTheReference) {
-#if !defined(FOCUSDVR_HAVE_HWY)
-  GTEST_SKIP() << "built without Highway: no packet caster";
-#else
+  SKIP_WITHOUT_PACKET_CASTER();
+#if defined(FOCUSDVR_HAVE_HWY)
   const std::vector<int64_t> targets = packet_caster_targets();
   ASSERT_FALSE(targets.empty());
   for (int64_t t : targets) {
@@ -101,7 +107,8 @@ TEST(CpuPacketCaster, EveryCompiledTargetMatchesTheReference) {
     EXPECT_EQ(packet_caster_target(), std::string(hwy::TargetName(t)));
     compare_scene("phantom", test::kSmallAngio, {"effects.dof=\"off\""});
     compare_scene("phantom, odd size, no skipping", test::kSmallAngio,
-                  {"effects.dof=\"off\"", "quality.width=37", "quality.height=23", "quality.empty_space_skipping=false"});
+                  {"effects.dof=\"off\"", "quality.width=37", "quality.height=23",
+                   "quality.empty_space_skipping=false"});
   }
   hwy::SetSupportedTargetsForTest(0);
 #endif
@@ -110,6 +117,7 @@ TEST(CpuPacketCaster, EveryCompiledTargetMatchesTheReference) {
 // Skipping drops only samples the reference composites with opacity exactly 0; the direct table keeps those at 0
 // too (DirectTable::build), so skipping never changes the packet caster's image either.
 TEST(CpuPacketCaster, EmptySpaceSkippingNeverChangesItsImage) {
+  SKIP_WITHOUT_PACKET_CASTER();
   for (std::vector<std::string> o : {std::vector<std::string>{"effects.dof=\"off\""},
                                      {"effects.dof=\"off\"", "clip.crop_min=[0.2, 0.1, 0.3]"}}) {
     test::Rendered on = test::render_scene(test::kSmallAngio, o);
@@ -123,6 +131,7 @@ TEST(CpuPacketCaster, EmptySpaceSkippingNeverChangesItsImage) {
 // The scene key that selects the caster: the reference renders the reference path's image, a typo is an error
 // naming the key.
 TEST(CpuPacketCaster, SceneKeySelectsTheCaster) {
+  SKIP_WITHOUT_PACKET_CASTER();
   Scene s = parse_scene_text(std::string(test::kSmallAngio) + "", "t");
   EXPECT_EQ(s.quality.cpu_caster, "simd");
   try {
@@ -139,6 +148,32 @@ TEST(CpuPacketCaster, SceneKeySelectsTheCaster) {
       << "the key must change the caster (the packet caster's 16-bit quantization shows in the last bits)";
 }
 
+// A transfer table baked over a narrower range than the volume's values has entries finer than the direct table's
+// bins over the volume's range: the reference caster must render such a frame (bit-identical to asking for it).
+TEST(CpuPacketCaster, FallsBackWhereItsBinsWouldBeCoarserThanTheTable) {
+  SKIP_WITHOUT_PACKET_CASTER();
+  Volume v = test::two_blocks();  // values in [-1.4, 2.4]: bins of 9.3e-4
+  Scene s = parse_scene_text(apply_overrides(test::kTwoBlocksScene, {"effects.dof=\"off\""}), "t");
+  const RenderParams p = build_render_params(s, v);
+  auto both = [&](const TransferTable& t, Image& fast, Image& ref) {
+    auto r = make_renderer(Backend::Cpu);
+    r->set_volume(v);
+    r->set_transfer(t);
+    r->render(p, false);
+    r->read_image(fast);
+    RenderParams q = p;
+    q.cpu_reference_path = true;
+    r->render(q, false);
+    r->read_image(ref);
+  };
+  Image fast, ref;
+  both(bake(s.tf, -1.5f, 2.5f, 4096), fast, ref);  // entries of 9.8e-4: the packet caster renders
+  EXPECT_FALSE(test::bit_identical(fast, ref));
+  EXPECT_LE(max_abs_diff(fast, ref), kMaxDiff);
+  both(bake(s.tf, -1.5f, -0.5f, 4096), fast, ref);  // entries of 2.4e-4: finer than the bins, reference caster
+  EXPECT_TRUE(test::bit_identical(fast, ref));
+}
+
 // The scans the CPU-vs-VTK comparison uses, with the bench's transfer functions, at 0.5 mm.
 std::string bench_scene(const std::string& name) {
   std::ifstream f(std::string(FOCUSDVR_SOURCE_DIR) + "/app/bench/scenes/" + name + ".toml");
@@ -148,6 +183,7 @@ std::string bench_scene(const std::string& name) {
 }
 
 TEST(CpuPacketCaster, MatchesTheReferenceOnTheSharedScans) {
+  SKIP_WITHOUT_PACKET_CASTER();
   for (const std::string name : {"engine", "ct-angio-avm"}) {
     const std::string path = std::string(FOCUSDVR_SHARED_DATA) + "/nifti/" + name + ".nii.gz";
     if (!std::ifstream(path)) GTEST_SKIP() << path << " not found";
