@@ -21,6 +21,7 @@ namespace fdvr {
 
 struct VolumeSpec {
   std::string source = "phantom:ct-angiography";  // "phantom:NAME" or a path (NIfTI file, DICOM folder)
+  std::string source_written;  // the path as the scene wrote it, when `source` is it resolved (messages)
   int phantom_size = 192;                          // phantoms: voxels along each axis
   std::string series_uid;
   std::string mapping = "auto";  // auto | hu | linear (see platform/io/volume_io.h)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "phantoms.h"
@@ -45,6 +46,16 @@ Volume load_scene_volume(const Scene& scene, bool read_patient_identity) {
   o.raw_intercept = vs.intercept;
   o.units = vs.units;
   o.read_patient_identity = read_patient_identity;
+  std::error_code ec;
+  if (!vs.source.empty() && !std::filesystem::exists(vs.source, ec)) {
+    // Name both: what the scene wrote and where that led (relative paths are relative to the scene file).
+    std::string where = std::filesystem::absolute(vs.source, ec).lexically_normal().string();
+    if (where.empty()) where = vs.source;
+    throw InputError(scene.origin + ": volume.source " +
+                     (vs.source_written.empty() ? "\"" + vs.source + "\"" :
+                                                  "\"" + vs.source_written + "\" (relative to the scene file)") +
+                     ": no such file or folder at " + where);
+  }
   return load_volume(vs.source, o);
 }
 

@@ -22,8 +22,10 @@ void parse_volume(TomlReader r, Scene& s) {
   if (v.source.empty()) r.fail("source", "must not be empty");
   if (v.source.rfind("phantom:", 0) != 0) {
     std::filesystem::path p(v.source);
-    if (p.is_relative() && s.origin != "<built-in>" && !s.origin.empty())
+    if (p.is_relative() && s.origin != "<built-in>" && !s.origin.empty()) {
+      v.source_written = v.source;
       v.source = (std::filesystem::path(s.origin).parent_path() / p).lexically_normal().string();
+    }
   }
   v.phantom_size = r.integer("phantom_size", v.phantom_size, 8, 1024);
   v.series_uid = r.string("series_uid", v.series_uid);

@@ -1,5 +1,8 @@
 #include "toml_reader.h"
 
+#include <algorithm>
+#include <vector>
+
 #include <cmath>
 #include <sstream>
 
@@ -125,10 +128,44 @@ const toml::array* TomlReader::array(const std::string& key) {
   return n->as_array();
 }
 
+namespace {
+
+// Edit distance (insertions, deletions, substitutions): how far a mistyped key is from a known one.
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+std::string TomlReader::nearest_known(const std::string& key) const {
+  std::string best;
+  size_t best_d = std::string::npos;
+  for (const std::string& k : seen_) {
+    // A known key that begins with the typed one (aperture -> aperture_mm) is the likeliest meaning.
+    const size_t d = k.rfind(key, 0) == 0 || key.rfind(k, 0) == 0 ? 1 : edit_distance(key, k);
+    if (d < best_d) best_d = d, best = k;
+  }
+  return best_d <= std::max<size_t>(2, key.size() / 3) ? best : std::string();
+}
+
 void TomlReader::finish() const {
   for (auto&& [k, v] : t_) {
     std::string key(k.str());
-    if (!seen_.count(key)) throw InputError(origin_ + ": unknown key \"" + key_name(key) + "\"");
+    if (seen_.count(key)) continue;
+    const std::string near = nearest_known(key);
+    throw InputError(origin_ + ": unknown key \"" + key_name(key) + "\"" +
+                     (near.empty() ? "" : " (did you mean \"" + key_name(near) + "\"?)"));
   }
 }
 

@@ -41,6 +41,7 @@ class TomlReader {
   const toml::node* get(const std::string& key);
   const toml::table& t_;
   std::string prefix_, origin_;
+  std::string nearest_known(const std::string& key) const;  // "" when no known key is close
   std::set<std::string> seen_;
 };
 

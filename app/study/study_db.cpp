@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <random>
@@ -482,8 +483,11 @@ bool is_sqlite_file(const std::string& path) {
 }
 
 std::vector<TrialRecord> read_trials_csv(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    throw InputError(path + ": does not exist (expected a study database, a study file or a trials.csv export)");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open");
+  if (!in) throw InputError(path + ": cannot open (permissions?)");
   std::stringstream ss;
   ss << in.rdbuf();
   const auto rows = parse_csv(ss.str());

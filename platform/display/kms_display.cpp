@@ -122,7 +122,8 @@ class KmsDisplay final : public Display {
         if (!o.kms_card.empty() || !o.kms_connector.empty()) throw;
       }
     }
-    throw std::runtime_error("kms display: no usable output (" + (tried.empty() ? std::string("no /dev/dri/card*") : tried) + ")");
+    // Asking for KMS where there is no output is a bad setting (exit 2, as other bad input), not a crash.
+    throw InputError("kms display: no usable output (" + (tried.empty() ? std::string("no /dev/dri/card*") : tried) + ")");
   }
 
   ~KmsDisplay() override {

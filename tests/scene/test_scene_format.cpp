@@ -102,3 +102,26 @@ TEST(SceneFormat, MissingVolumeFileIsNamed) {
 
 }  // namespace
 }  // namespace fdvr
+
+namespace fdvr {
+namespace {
+
+// Messages a newcomer can act on: the nearest known key, and for a missing volume both what the scene
+// wrote and the folder it was looked for in.
+TEST(SceneMessages, AnUnknownKeySuggestsTheNearestKnownOne) {
+  EXPECT_THAT(error_of(std::string(kTiny) + "[lens]\naperture = 4\n"),
+              HasSubstr("unknown key \"lens.aperture\" (did you mean \"lens.aperture_mm\"?)"));
+  EXPECT_THAT(error_of(std::string(kTiny) + "[camera]\nyaww = 4\n"), HasSubstr("(did you mean \"camera.yaw\"?)"));
+  // Nothing close: no guess.
+  EXPECT_EQ(error_of(std::string(kTiny) + "[lens]\nzzzzzzzzzz = 1\n").find("did you mean"), std::string::npos);
+}
+
+TEST(SceneMessages, AMissingVolumeNamesWhatWasWrittenAndWhereItLooked) {
+  const std::string e = error_of("[volume]\nsource = \"scans/none.nii.gz\"\n");
+  EXPECT_THAT(e, HasSubstr("\"scans/none.nii.gz\" (relative to the scene file)"));
+  EXPECT_THAT(e, HasSubstr("no such file or folder at /"));  // an absolute path: where it was looked for
+  EXPECT_THAT(e, HasSubstr("scans/none.nii.gz"));
+}
+
+}  // namespace
+}  // namespace fdvr

@@ -287,5 +287,15 @@ TEST(StudyDb, CsvExportIsPseudonymizedAndReadsBack) {
   EXPECT_THROW(read_trials_csv(dir + "/broken.csv"), InputError);
 }
 
+// The analyser's input that is not there says so (not "cannot open", which reads like a permission problem).
+TEST(StudyDb, AMissingInputSaysItDoesNotExist) {
+  try {
+    read_trials_csv("/nonexistent/folder/study.db");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/folder/study.db: does not exist"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace fdvr::study
