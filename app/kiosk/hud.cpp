@@ -5,6 +5,7 @@
 #include <GLES3/gl3.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -33,6 +34,59 @@ void depth_gauge(const HudModel& m, float width, float height) {
   dl->AddLine(ImVec2(fx, p.y - 2), ImVec2(fx, p.y + height + 2), IM_COL32(255, 230, 60, 255), 3.f);
   ImGui::Dummy(ImVec2(width, height));
   ImGui::Text("depth %.0f..%.0f mm", lo, hi);
+}
+
+// Which colour means near (in focus) and which far (blurred) for each FBCC mode (thesis 4.1.2).
+const char* fbcc_legend(const std::string& mode) {
+  if (mode == "gradient-red-blue") return "red = in focus ... blue = most blurred";
+  if (mode == "discrete-red-blue") return "red = in focus, blue = blurred";
+  if (mode == "discrete-yellow-cyan") return "yellow = in focus, cyan = blurred";
+  return "natural colours";
+}
+
+// Every key of the kiosk (keyboard_mouse.h), grouped as a newcomer looks for them.
+void help_panel(int w, int h, float margin, ImGuiWindowFlags flags) {
+  ImGui::SetNextWindowBgAlpha(0.96f);
+  ImGui::SetNextWindowPos(ImVec2(float(w) * 0.5f, float(h) * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(float(w) - 2 * margin, float(h) - 2 * margin));
+  ImGui::Begin("help", nullptr, flags);
+  static const char* rows[][2] = {
+      {"P / middle click", "focus on what is at the centre / under the pointer (start here)"},
+      {"F / V", "focus 5 mm farther / nearer"},
+      {"A / Z", "aperture 8 mm wider / narrower (shift: 1 mm): more / less depth blur"},
+      {"R / E", "in-focus band 2 mm wider / narrower"},
+      {"[ / ]", "select the previous / next material"},
+      {"B / N", "selected material: less / more blur (TFBB)"},
+      {"C", "next focus colour coding (FBCC)"},
+      {"X / shift+X", "FBCC strength down / up"},
+      {"G", "next edge colour"},
+      {"S / L", "focus sweep on/off / focus lock on/off"},
+      {"arrows, left drag", "orbit"},
+      {"shift+arrows, right drag", "pan"},
+      {"PgUp/PgDn, +/-, wheel", "zoom (the focus stays on its point)"},
+      {"Q / shift+Q", "roll"},
+      {"T", "next colour preset"},
+      {"F12 / Enter", "snapshot of the image (no HUD)"},
+      {"Backspace", "back to the start view"},
+      {"H", "hide / show the HUD"},
+      {"F1 / ?", "this help"},
+      {"Esc", "quit"},
+  };
+  ImGui::Text("Keys");
+  ImGui::Separator();
+  if (ImGui::BeginTable("keys", 2)) {
+    for (const auto& r : rows) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextColored(ImVec4(1, 0.9f, 0.3f, 1), "%s", r[0]);
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(r[1]);
+    }
+    ImGui::EndTable();
+  }
+  ImGui::Separator();
+  ImGui::TextUnformatted("Knobs, 3D mice and foot switches: as bound in the bindings file (scene.bindings).");
+  ImGui::End();
 }
 
 }  // namespace
@@ -75,9 +129,10 @@ void Hud::draw(const HudModel& m, int w, int h, double dt_s) {
   // Large type, but never so large that the panels cannot fit a small window.
   io.FontGlobalScale = float(std::min(1.0, std::min(h / 22.0, w / 30.0) / font_px_));
   ImGui_ImplOpenGL3_NewFrame();
-  // Auto-sized ImGui windows stay hidden in their first frame while they measure themselves: lay the first
-  // frame out twice so even a one-frame screenshot shows the HUD.
-  for (int pass = first_ ? 0 : 1; pass < 2; ++pass) {
+  // Auto-sized ImGui windows take the size measured in the frame before: lay every frame out twice, so a
+  // panel fits its text now (a still view keeps the last frame on screen: "converged 32, idl" was clipped)
+  // and even a one-frame screenshot shows the HUD.
+  for (int pass = 0; pass < 2; ++pass) {
   ImGui::NewFrame();
   const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
                                  ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
@@ -86,19 +141,25 @@ void Hud::draw(const HudModel& m, int w, int h, double dt_s) {
   ImGui::SetNextWindowBgAlpha(0.6f);
   ImGui::SetNextWindowPos(ImVec2(margin, margin));
   ImGui::Begin("lens", nullptr, flags);
-  ImGui::Text("Focus %.1f mm%s%s", m.focus_mm, m.focus_locked ? "  [LOCK]" : "", m.sweeping ? "  [SWEEP]" : "");
-  ImGui::Text("Aperture %.1f mm", m.aperture_mm);
-  ImGui::Text("Band +/-%.1f mm", m.half_range_mm);
+  ImGui::Text("Focus %.0f mm from the eye%s%s", m.focus_mm, m.focus_locked ? "  [LOCK]" : "", m.sweeping ? "  [SWEEP]" : "");
+  ImGui::Text("Aperture %.1f mm (A/Z)", m.aperture_mm);
+  ImGui::Text("In-focus band +/-%.1f mm", m.half_range_mm);
   const float em = ImGui::GetFontSize();
   depth_gauge(m, em * 11.f, em * 0.9f);
+  // The first thing a newcomer needs: a focus outside the volume blurs everything once the aperture opens.
+  if (m.focus_mm < m.depth_near_mm || m.focus_mm > m.depth_far_mm)
+    ImGui::TextColored(ImVec4(1, 0.8f, 0.2f, 1), "Focus is outside the volume: press P");
   ImGui::Separator();
-  ImGui::Text("TFBB materials (blur n)%s", m.preset.empty() ? "" : "");
+  ImGui::Text("Blur per material (B less, N more)");
   for (const HudMaterial& mat : m.materials)
-    ImGui::TextColored(mat.selected ? ImVec4(1, 0.9f, 0.3f, 1) : ImVec4(0.9f, 0.9f, 0.9f, 1), "%s %-14s n=%d",
-                       mat.selected ? ">" : " ", mat.name.c_str(), mat.blur);
-  ImGui::Text("Preset: %s", m.preset.c_str());
-  ImGui::Text("FBCC: %s  cs=%.2f", m.fbcc_mode.c_str(), m.fbcc_strength);
-  ImGui::Text("Edge: %s", m.edge.c_str());
+    ImGui::TextColored(mat.selected ? ImVec4(1, 0.9f, 0.3f, 1) : ImVec4(0.9f, 0.9f, 0.9f, 1), "%s %-12s %d of %d%s",
+                       mat.selected ? ">" : " ", mat.name.c_str(), mat.blur, std::max(m.n_max, mat.blur),
+                       mat.blur <= 1 ? " (sharp)" : "");
+  ImGui::Text("Colours: %s", m.preset.c_str());
+  ImGui::Text("Focus colours (C): %s", m.fbcc_mode.c_str());
+  if (m.fbcc_mode != "none") ImGui::Text("  %s, strength %.2f", fbcc_legend(m.fbcc_mode), m.fbcc_strength);
+  ImGui::Text("Edges (G): %s", m.edge.c_str());
+  ImGui::TextColored(ImVec4(0.7f, 0.7f, 0.75f, 1), "F1 or ?: all keys");
   ImGui::End();
 
   ImGui::SetNextWindowBgAlpha(0.6f);
@@ -106,11 +167,11 @@ void Hud::draw(const HudModel& m, int w, int h, double dt_s) {
   ImGui::Begin("frame", nullptr, flags);
   ImGui::Text("frame %.1f ms", m.frame_ms);
   ImGui::Text("render %.1f ms", m.render_ms);
-  ImGui::Text("%dx%d x%.2f", m.image_w, m.image_h, m.scale);
-  ImGui::Text("step x%.1f", m.step_factor);
+  ImGui::Text("image %dx%d (%.0f%% resolution)", m.image_w, m.image_h, 100.0 * m.scale);
+  ImGui::Text("ray step x%.1f%s", m.step_factor, m.step_factor > 1 ? " (coarse while moving)" : "");
   ImGui::Text("%s", m.state.c_str());
-  ImGui::Text("yaw %.0f pitch %.0f", m.yaw, m.pitch);
-  ImGui::Text("roll %.0f zoom %.2f", m.roll, m.zoom);
+  ImGui::Text("view yaw %.0f, pitch %.0f, roll %.0f deg", m.yaw, m.pitch, m.roll);
+  ImGui::Text("zoom x%.2f", std::exp2(m.zoom));
   ImGui::Text("%s", m.backend.c_str());
   for (const HudDevice& d : m.devices) ImGui::Text("%s: %s", d.name.c_str(), d.state.c_str());
   ImGui::End();
@@ -130,6 +191,7 @@ void Hud::draw(const HudModel& m, int w, int h, double dt_s) {
     ImGui::Text("%s", m.message.c_str());
     ImGui::End();
   }
+  if (m.help) help_panel(w, h, margin, flags);
   if (pass == 0) ImGui::EndFrame();
   }
   first_ = false;

@@ -36,6 +36,8 @@ struct HudModel {
   int image_w = 0, image_h = 0;
   std::string message;       // last snapshot or pick result, shown for a few seconds
   std::string patient;       // privacy.show_patient: "name, ID, study date"; empty: nothing shown
+  bool help = false;         // the key help overlay (F1 or ?)
+  int n_max = 0;             // the lens's largest blur level (TFBB n), for the legend
 };
 
 class Hud {

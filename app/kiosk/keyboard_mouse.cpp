@@ -21,8 +21,9 @@ std::vector<ControlEvent> KeyboardMouse::translate(const UiEvent& e) {
         case keys::PageDown: case keys::Minus: case keys::KpSubtract: rel("camera.zoom", -0.1); break;
         case 'F': rel("focus_distance", 5); break;
         case 'V': rel("focus_distance", -5); break;
-        case 'A': rel("aperture", 1); break;
-        case 'Z': rel("aperture", -1); break;
+        // 8 mm a press: a visible change of depth blur within a few presses; shift for fine steps.
+        case 'A': rel("aperture", shift ? 1 : 8); break;
+        case 'Z': rel("aperture", shift ? -1 : -8); break;
         case 'R': rel("focus_half_range", 2); break;
         case 'E': rel("focus_half_range", -2); break;
         case keys::LeftBracket: rel("material.select", -1); break;
@@ -43,6 +44,7 @@ std::vector<ControlEvent> KeyboardMouse::translate(const UiEvent& e) {
             case keys::F12: case keys::Enter: trig("snapshot"); break;
             case keys::Backspace: trig("reset"); break;
             case 'H': trig("hud.toggle"); break;
+            case keys::F1: case keys::Slash: help_toggled_ = true; break;  // kiosk-local, no control
             case keys::Escape: quit_ = true; break;
             default: break;
           }

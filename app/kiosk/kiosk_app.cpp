@@ -186,6 +186,7 @@ class Kiosk {
   TransferTable table_;
   std::string table_key_;
   bool hud_visible_ = true;
+  bool help_visible_ = false;  // F1 / ?: the key help overlay (shown with the HUD or alone)
   std::int64_t last_change_ns_ = 0, last_user_ns_ = 0, oldest_unpresented_ns_ = 0;
   int accumulated_ = 0;
   bool converged_ = false, pick_pending_ = false;
@@ -295,7 +296,9 @@ void Kiosk::handle(const ControlEvent& e, bool from_user) {
   if (study_ && study_->intercept(e)) return;  // study controls, or a control locked in this trial
 #endif
   const bool was_sweeping = controls_.value("focus.sweep") != 0;
+  const double zoom_before = controls_.value("camera.zoom");
   ControlOutcome out = controls_.apply(e);
+  if (out.changed) keep_focus_through_zoom(controls_, *view_, zoom_before);  // the focus stays on its point
   if (!out.known) {
     spdlog::warn("unknown control \"{}\" from {}", e.control, e.source);
     return;
@@ -421,7 +424,8 @@ void Kiosk::present_study_screen() { recomposite(); }
 #endif
 
 std::string Kiosk::overlay_key(std::int64_t now) const {
-  return std::string(hud_visible_ ? "hud|" : "-|") + (now < message_until_ns_ ? message_ : "");
+  return std::string(hud_visible_ ? "hud|" : "-|") + (help_visible_ ? "help|" : "-|") +
+         (now < message_until_ns_ ? message_ : "");
 }
 
 void Kiosk::recomposite() {
@@ -487,6 +491,8 @@ HudModel Kiosk::hud_model() const {
   else std::snprintf(st, sizeof st, "converged %d, idle", accumulated_);
   m.state = st;
   if (now_ns() < message_until_ns_) m.message = message_;
+  m.help = help_visible_;
+  m.n_max = view_->base().lens.n_max;
   return m;
 }
 
@@ -643,6 +649,7 @@ int Kiosk::run() {
       for (const ControlEvent& e : keyboard_.translate(u)) handle(e, true);
     }
     if (keyboard_.quit_requested()) break;
+    if (keyboard_.take_help_toggle()) help_visible_ = !help_visible_;
 #if FOCUSDVR_HAVE_INPUT
     if (hub_)
       for (const ControlEvent& e : hub_->poll(now)) handle(e, e.source.find("replay") == std::string::npos);

@@ -120,4 +120,12 @@ Scene KioskView::scene_for(const ControlRegistry& c, int width, int height) cons
   return s;
 }
 
+bool keep_focus_through_zoom(ControlRegistry& c, const KioskView& view, double zoom_before) {
+  const double zoom = c.value("camera.zoom");
+  if (zoom == zoom_before) return false;
+  // scene_for: distance = start distance / 2^zoom.
+  const double d0 = view.start_distance_mm() / std::exp2(zoom_before), d1 = view.start_distance_mm() / std::exp2(zoom);
+  return c.set("focus_distance", c.value("focus_distance") + (d1 - d0));
+}
+
 }  // namespace fdvr

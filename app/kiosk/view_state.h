@@ -37,4 +37,10 @@ class KioskView {
 
 DepthRange volume_depth_range(const Camera& camera, const Volume& volume);
 
+// Zoom moves the camera along its view axis; the focus distance is measured from the camera. Without a
+// correction, zooming in leaves the focus at its old distance, behind the structure that was sharp (often
+// outside the volume: an open aperture then blurs everything). Moves focus_distance by the camera's change
+// of distance since `zoom_before`, so the same point of the volume stays in focus. Returns whether it moved.
+bool keep_focus_through_zoom(ControlRegistry& controls, const KioskView& view, double zoom_before);
+
 }  // namespace fdvr

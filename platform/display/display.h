@@ -17,7 +17,7 @@ const char* to_string(DisplayKind kind);
 // Keys the kiosk binds. Values are GLFW's key codes (printable keys are their upper-case ASCII), so the
 // window backend passes them through; other backends translate into the same codes.
 namespace keys {
-constexpr int Space = 32, Minus = 45, Equal = 61, LeftBracket = 91, RightBracket = 93, Backspace = 259,
+constexpr int Space = 32, Minus = 45, Slash = 47, Equal = 61, LeftBracket = 91, RightBracket = 93, Backspace = 259,
               Escape = 256, Enter = 257, Tab = 258, Right = 262, Left = 263, Down = 264, Up = 265, PageUp = 266,
               PageDown = 267, Home = 268, F1 = 290, F12 = 301, KpAdd = 334, KpSubtract = 333;
 constexpr int ModShift = 1, ModControl = 2, ModAlt = 4;

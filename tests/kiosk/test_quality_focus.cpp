@@ -138,6 +138,29 @@ TEST(KioskView, ControlsMoveTheSceneFromItsStart) {
   EXPECT_TRUE(build_render_params(view.scene_for(c, 64, 48), v).dof);
 }
 
+// Zooming keeps the point in focus: the world point at the focus distance along the view axis is the same
+// before and after (it stays inside the volume instead of being left behind).
+TEST(KioskView, FocusStaysOnThePointInFocusWhenZooming) {
+  Scene scene = default_scene();
+  scene.volume.phantom_size = 16;
+  Volume v = load_scene_volume(scene);
+  KioskView view(scene, v, 64, 48);
+  ControlRegistry c;
+  view.configure(c);
+  auto focus_point = [&] {
+    RenderParams p = build_render_params(view.scene_for(c, 64, 48), v);
+    return p.camera.position + p.camera.forward * p.lens.focus_mm;
+  };
+  const Vec3 before = focus_point();
+  for (double z : {0.5, 1.0, 0.2, -0.3}) {
+    const double z0 = c.value("camera.zoom");
+    c.apply({"camera.zoom", ControlChange::Absolute, z, 1, "t"});
+    EXPECT_TRUE(keep_focus_through_zoom(c, view, z0));
+    EXPECT_NEAR(length(focus_point() - before), 0, 1e-2) << "zoom " << z;
+  }
+  EXPECT_FALSE(keep_focus_through_zoom(c, view, c.value("camera.zoom")));  // no zoom change: focus untouched
+}
+
 TEST(KeyboardMouse, KeysAndDragsBecomeControlEvents) {
   KeyboardMouse km;
   UiEvent down{UiEvent::KeyDown};
