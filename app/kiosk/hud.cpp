@@ -56,7 +56,7 @@ void help_panel(int w, int h, float margin, ImGuiWindowFlags flags) {
       {"A / Z", "aperture 8 mm wider / narrower (shift: 1 mm): more / less depth blur"},
       {"R / E", "in-focus band 2 mm wider / narrower"},
       {"[ / ]", "select the previous / next material"},
-      {"B / N", "selected material: less / more blur (TFBB)"},
+      {"B / N, shift+B", "selected material: less / more blur (TFBB)"},
       {"C", "next focus colour coding (FBCC)"},
       {"X / shift+X", "FBCC strength down / up"},
       {"G", "next edge colour"},

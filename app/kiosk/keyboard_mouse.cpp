@@ -28,7 +28,7 @@ std::vector<ControlEvent> KeyboardMouse::translate(const UiEvent& e) {
         case 'E': rel("focus_half_range", -2); break;
         case keys::LeftBracket: rel("material.select", -1); break;
         case keys::RightBracket: rel("material.select", 1); break;
-        case 'B': rel("material.blur", -1); break;
+        case 'B': rel("material.blur", shift ? 1 : -1); break;  // shift+B: more (N is "no" in a reader study)
         case 'N': rel("material.blur", 1); break;
         case 'X': rel("fbcc.strength", shift ? 0.25 : -0.25); break;
         case 'Q': rel("camera.roll", shift ? -5 : 5); break;

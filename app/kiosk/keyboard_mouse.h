@@ -2,7 +2,7 @@
 // exactly like the hardware's. The bindings (README "Keys"):
 //   arrows: orbit (yaw/pitch)        shift+arrows: pan          PageUp/PageDown, +/-, wheel: zoom
 //   F / V: focus +/- 5 mm            A / Z: aperture +/- 8 mm (shift: 1 mm)   R / E: in-focus half range +/- 2 mm
-//   [ / ]: select material           B / N: its blur -/+ 1      C: FBCC mode   X / shift+X: strength -/+
+//   [ / ]: select material           B / N (or shift+B): its blur -/+ 1      C: FBCC mode   X / shift+X: strength -/+
 //   G: edge colour   P: pick-to-focus (screen centre)   middle click: pick under the pointer
 //   S: focus sweep   L: focus lock   T: next preset     F12 or Enter: snapshot   Backspace: reset
 //   Q: roll +5 deg (shift: -5)       H: HUD             F1 or ?: key help      Escape: quit (window)

@@ -204,6 +204,17 @@ void StudyMode::observe(const ControlRegistry& controls, std::int64_t now_ns) {
   const Phase ph = session_->phase();
   const study::Case* c = session_->current_case();
   if (!c || c->trial != study::TrialType::Interactive || (ph != Phase::Viewing && ph != Phase::Marking)) return;
+  {  // the reader's compact lens readout (the HUD stays hidden in a study)
+    const int sel = int(controls.value("material.select"));
+    char line[200];
+    std::snprintf(line, sizeof line, "focus %.0f mm\naperture %.1f mm\nband +/-%.1f mm", controls.value("focus_distance"),
+                  controls.value("aperture"), controls.value("focus_half_range"));
+    lens_readout_ = line;
+    if (sel >= 0 && size_t(sel) < controls.material_names().size())
+      lens_readout_ += ", " + controls.material_names()[size_t(sel)] + " blur " +
+                       std::to_string(int(std::lround(controls.value("material." + std::to_string(sel) + ".blur"))));
+    dirty_ = true;
+  }
   std::vector<std::string> names = {"focus_distance", "aperture", "focus_half_range"};
   for (size_t i = 0; i < controls.material_names().size(); ++i) names.push_back("material." + std::to_string(i) + ".blur");
   if (!baseline_valid_) {
@@ -453,7 +464,10 @@ StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
       } else {
         s.buttons = {button(ButtonSlot::Left, "yes", "Yes (Y)"), button(ButtonSlot::Right, "no", "No (N)")};
         if (s.footer.empty() && c->trial == study::TrialType::Interactive)
-          s.footer = "Interactive: focus F/V or the knob, aperture A/Z, material [ ] and its blur B or the knobs";
+          s.footer = "Focus F/V, aperture A/Z, band R/E, material [ ], blur B less / shift+B more, P pick focus; Y yes, N no";
+      }
+      if (c->trial == study::TrialType::Interactive && !lens_readout_.empty()) {
+        s.readout = lens_readout_;
       }
       if (c->arrow) s.arrow = std::array<float, 4>{px(c->arrow->from)[0], px(c->arrow->from)[1], px(c->arrow->to)[0], px(c->arrow->to)[1]};
       s.time_left_fraction = c->time_limit_s > 0 ? session_->time_left(t) / c->time_limit_s : -1;
@@ -587,7 +601,7 @@ bool StudyMode::on_ui_event(const UiEvent& u, int w, int h) {
     dirty_ = true;
     return true;
   }
-  // Interactive trials keep the kiosk's lens and blur keys (F/V, A/Z, [ ], B; N answers "no" here, so
+  // Interactive trials keep the kiosk's lens and blur keys (F/V, A/Z, [ ], B / shift+B; N answers "no" here, so
   // raising a material's blur is for the knobs), pick-to-focus (P, middle click); the registry filter above
   // refuses everything else.
   return false;

@@ -158,6 +158,7 @@ class StudyMode {
   mutable bool dirty_ = true;
   std::int64_t last_draw_ns_ = 0;
   std::string message_;
+  std::string lens_readout_;      // interactive trials: the lens values, shown under the image
   std::int64_t message_until_ns_ = 0;
   // Author mode.
   int selected_ = -1;

@@ -100,6 +100,10 @@ void draw_study_screen(const StudyScreen& s, int w, int h) {
     centred_text(dl, em, 0.5f * (b.x0 + b.x1), 0.5f * (b.y0 + b.y1) - 0.55f * em, b.x1 - b.x0, white, b.label);
   }
   if (!s.footer.empty()) centred_text(dl, em * 0.55f, 0.5f * W, L.footer_y, W - em, dim, s.footer);
+  if (!s.readout.empty()) {  // in the middle slot, which has no button while the image is shown
+    const PixelRect& c = L.slots[int(ButtonSlot::Centre)];
+    centred_text(dl, em * 0.5f, 0.5f * (c.x0 + c.x1), c.y0 + em * 0.1f, c.width(), IM_COL32(255, 220, 120, 255), s.readout);
+  }
   ImGui::Render();
   glViewport(0, 0, w, h);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());

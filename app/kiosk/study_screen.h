@@ -20,6 +20,7 @@ struct StudyScreen {
   std::string body;         // centred, wrapped (the question on the hidden-image screens)
   std::string banner;       // the question band above the image (the primary or secondary question)
   std::string footer;       // small line at the bottom (key help)
+  std::string readout;      // interactive trials: the lens values, above the key help
   std::vector<StudyButton> buttons;
   std::optional<std::array<float, 2>> crosshair;  // pixels
   std::optional<std::array<float, 4>> arrow;      // from x, y, to x, y (pixels)
