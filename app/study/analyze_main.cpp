@@ -68,6 +68,14 @@ int main(int argc, char** argv) {
         if (!names.empty()) study_name = names.front();
       }
       trials = db.trials(study_name);
+      {  // focusdvr-study-simulate names its readers sim-NNN: the report must say the data is simulated
+        sqlite3_stmt* q = nullptr;
+        sqlite3_prepare_v2(db.handle(), "SELECT COUNT(*) FROM sessions WHERE study = ? AND reader_id LIKE 'sim-%'", -1, &q,
+                           nullptr);
+        sqlite3_bind_text(q, 1, study_name.c_str(), -1, SQLITE_TRANSIENT);
+        if (sqlite3_step(q) == SQLITE_ROW) options.simulated_readers = sqlite3_column_int(q, 0);
+        sqlite3_finalize(q);
+      }
       if (export_csv) {
         // The export goes next to the report; make sure the folder exists first.
         if (::mkdir(out_dir.c_str(), 0777) != 0 && errno != EEXIST)

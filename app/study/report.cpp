@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -98,8 +99,15 @@ Analysis analyse(const std::vector<TrialRecord>& trials, const AnalysisOptions& 
   a.options = options;
   a.trials = int(trials.size());
   std::set<std::string> readers;
-  for (const auto& t : trials) readers.insert(t.reader);
+  std::map<std::string, int> per_reader;
+  for (const auto& t : trials) readers.insert(t.reader), ++per_reader[t.reader];
   a.readers = int(readers.size());
+  for (const auto& [id, n] : per_reader) {
+    a.simulated_readers += id.rfind("sim-", 0) == 0;  // not yet pseudonymized (tests, in-memory sessions)
+    a.fewest_cases = a.fewest_cases == 0 ? n : std::min(a.fewest_cases, n);
+    a.most_cases = std::max(a.most_cases, n);
+  }
+  a.simulated_readers = std::max(a.simulated_readers, options.simulated_readers);
   a.methods = ordered_methods(trials);
   for (MeasureData& d : compute_measures(trials, options.unit)) {
     MeasureResult r;
@@ -134,6 +142,19 @@ Analysis analyse(const std::vector<TrialRecord>& trials, const AnalysisOptions& 
   return a;
 }
 
+// What the numbers are not: simulated readers, sessions of unequal length (some not finished).
+std::string data_caveats(const Analysis& a, bool html) {
+  std::string out;
+  auto line = [&](const std::string& s) { out += html ? "<p><b>" + html_escape(s) + "</b></p>\n" : "**" + s + "**\n\n"; };
+  if (a.simulated_readers > 0)
+    line("Simulated data: " + std::to_string(a.simulated_readers) + " of " + std::to_string(a.readers) +
+         " readers are simulated (focusdvr-study-simulate), not people.");
+  if (a.fewest_cases != a.most_cases)
+    line("Incomplete: readers answered between " + std::to_string(a.fewest_cases) + " and " +
+         std::to_string(a.most_cases) + " cases; some sessions are not finished.");
+  return out;
+}
+
 std::string markdown_report(const Analysis& a, const std::vector<std::string>& pngs) {
   std::ostringstream md;
   const auto& o = a.options;
@@ -145,6 +166,7 @@ std::string markdown_report(const Analysis& a, const std::vector<std::string>& p
      << "). Counts are per reader per method; distances and times are "
      << (o.unit == ContinuousUnit::Trial ? "per trial (as the thesis's tables)" : "per-reader means") << ".\n\n";
 
+  md << data_caveats(a, false);
   md << "## Summary against the reference FF/NCC (table 5.2)\n\n";
   md << "✓ significantly better, ● no significant difference, ✗ significantly worse, – not tested.\n\n";
   md << "| Test |";
@@ -173,9 +195,9 @@ std::string markdown_report(const Analysis& a, const std::vector<std::string>& p
        << " is better.\n\n";
     md << "| Source | SS | df | MS | F | Prob>F |\n|---|--:|--:|--:|--:|--:|\n";
     if (t.valid) {
-      md << "| Columns | " << num(t.ss_between) << " | " << t.df_between << " | " << num(t.ms_between) << " | "
+      md << "| Columns (between methods) | " << num(t.ss_between) << " | " << t.df_between << " | " << num(t.ms_between) << " | "
          << num(t.f, 3) << " | " << num(t.p) << " |\n";
-      md << "| Error | " << num(t.ss_within) << " | " << t.df_within << " | " << num(t.ms_within) << " | | |\n";
+      md << "| Error (within methods) | " << num(t.ss_within) << " | " << t.df_within << " | " << num(t.ms_within) << " | | |\n";
       md << "| Total | " << num(t.ss_total) << " | " << t.df_total << " | | | |\n";
     } else {
       md << "| (not computed: " << t.why_invalid << ") | | | | | |\n";
@@ -225,7 +247,12 @@ std::string html_report(const Analysis& a, const std::vector<std::string>& pngs)
   h << "<h1>" << html_escape(a.options.title) << "</h1>\n<p>" << a.readers << " readers, " << a.trials << " trials, "
     << a.methods.size() << " methods; alpha " << num(a.options.alpha) << ", Bonferroni ("
     << (a.options.family == SummaryFamily::AllPairs ? "all pairs" : "against the reference") << ").</p>\n";
-  h << "<h2>Compared to the reference FF/NCC (table 5.2)</h2>\n<table><tr><th>Test</th>";
+  h << data_caveats(a, true);
+  h << "<h2>Compared to the reference FF/NCC (table 5.2)</h2>\n"
+       "<p>Legend: <span class=\"better\" style=\"background:#b6e3b6;padding:2px 6px\">significantly better</span> "
+       "<span style=\"background:#ddd;padding:2px 6px\">no significant difference</span> "
+       "<span style=\"background:#f2b3b3;padding:2px 6px\">significantly worse</span> "
+       "<span style=\"border:1px solid #999;padding:2px 6px\">not tested</span></p>\n<table><tr><th>Test</th>";
   const MeasureResult* any = a.measures.empty() ? nullptr : &a.measures.front();
   if (any)
     for (std::size_t i = 0; i < any->data.methods.size(); ++i)
@@ -250,9 +277,9 @@ std::string html_report(const Analysis& a, const std::vector<std::string>& pngs)
         h << "<img src=\"plots/" << r.data.info.key << ".png\" alt=\"box plot\"><br>\n";
     h << "<table><tr><th>Source</th><th>SS</th><th>df</th><th>MS</th><th>F</th><th>Prob&gt;F</th></tr>\n";
     if (t.valid) {
-      h << "<tr><td>Columns</td><td>" << num(t.ss_between) << "</td><td>" << t.df_between << "</td><td>"
+      h << "<tr><td>Columns (between methods)</td><td>" << num(t.ss_between) << "</td><td>" << t.df_between << "</td><td>"
         << num(t.ms_between) << "</td><td>" << num(t.f, 3) << "</td><td>" << num(t.p) << "</td></tr>\n";
-      h << "<tr><td>Error</td><td>" << num(t.ss_within) << "</td><td>" << t.df_within << "</td><td>"
+      h << "<tr><td>Error (within methods)</td><td>" << num(t.ss_within) << "</td><td>" << t.df_within << "</td><td>"
         << num(t.ms_within) << "</td><td></td><td></td></tr>\n";
       h << "<tr><td>Total</td><td>" << num(t.ss_total) << "</td><td>" << t.df_total << "</td><td></td><td></td><td></td></tr>\n";
     } else {
@@ -283,7 +310,13 @@ std::string gnuplot_script(const Analysis& a) {
        "set offsets 0.5, 0.5, graph 0.05, graph 0.05\n";
   auto plot = [&](const MeasureResult& r, bool labels) {
     g << "set title \"" << r.data.info.title << "\"\n";
-    g << "set ylabel \"" << (labels ? unit_label(r, a.options.unit) : "") << "\"\n";
+    g << "set ylabel \"" << unit_label(r, a.options.unit) << "\"\n";  // the unit, also on the page of nine
+    g << "set xlabel \"" << (labels ? "method (one box per method: quartiles, whiskers 1.5 IQR)" : "") << "\"\n";
+    // The boxes sit at x = 1, 2, ... per method with data; an explicit range, because one method alone
+    // (a partial session) gives gnuplot an empty x range ("x range is invalid") and the script stopped.
+    std::size_t k = 0;
+    for (const auto& v : r.data.values) k += !v.empty();
+    g << "set xrange [0.4:" << num(double(std::max<std::size_t>(k, 1)) + 0.6) << "]\n";
     g << "plot '" << r.data.info.key << ".dat' using (1.0):2:(0.5):1 lc rgb '#4a7ab5'\n";
   };
   for (const MeasureResult& r : a.measures) {

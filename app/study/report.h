@@ -20,6 +20,7 @@ struct AnalysisOptions {
   SummaryFamily family = SummaryFamily::AllPairs;
   std::string title = "Reader study";
   bool run_gnuplot = true;
+  int simulated_readers = 0;  // known from the database (its reader IDs; trials carry pseudonyms)
 };
 
 enum class Verdict { Better, NoDifference, Worse, NotTested };
@@ -37,6 +38,8 @@ struct Analysis {
   std::vector<MeasureResult> measures;
   std::vector<std::string> methods;
   int readers = 0, trials = 0;
+  int simulated_readers = 0;                       // reader IDs "sim-..." (focusdvr-study-simulate)
+  int fewest_cases = 0, most_cases = 0;            // cases answered per reader: unequal = incomplete sessions
   AnalysisOptions options;
 };
 

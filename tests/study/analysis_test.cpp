@@ -140,10 +140,13 @@ TEST(Report, WritesTablesAndBoxPlots) {
   std::stringstream text;
   text << md.rdbuf();
   EXPECT_THAT(text.str(), ::testing::HasSubstr("| Correct Assessment |"));
-  EXPECT_THAT(text.str(), ::testing::HasSubstr("| Columns | "));
+  EXPECT_THAT(text.str(), ::testing::HasSubstr("| Columns (between methods) | "));
   EXPECT_THAT(text.str(), ::testing::HasSubstr("TFBB+DoF/YFCO"));
   EXPECT_THAT(text.str(), ::testing::Not(::testing::HasSubstr("nan")));
-  EXPECT_TRUE(std::ifstream(f.html));
+  std::ifstream html(f.html);
+  std::stringstream html_text;
+  html_text << html.rdbuf();
+  EXPECT_THAT(html_text.str(), ::testing::HasSubstr("Legend: "));  // the colours explained in report.html too
   EXPECT_TRUE(std::ifstream(f.gnuplot_script));
   EXPECT_TRUE(std::ifstream(dir + "/plots/correct_assessment.dat"));
   if (f.pngs.empty()) GTEST_SKIP() << "no PNGs: " << f.gnuplot_note;
@@ -151,6 +154,44 @@ TEST(Report, WritesTablesAndBoxPlots) {
   char sig[8] = {};
   png.read(sig, 8);
   EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+}
+
+// A partial session (one reader, the cases of one method only) still gets its plots: gnuplot failed on
+// the empty x range of a single box.
+TEST(Report, APartialSessionStillPlots) {
+  Study s = thesis_design();
+  std::vector<TrialRecord> all = simulate(s, thesis_like_model(), 1, 5), some;
+  for (const TrialRecord& t : all)
+    if (t.method == all.front().method) some.push_back(t);
+  ASSERT_FALSE(some.empty());
+  AnalysisOptions options;
+  const Analysis a = analyse(some, options);
+  const ReportFiles f = write_report(a, ::testing::TempDir() + "/study_report_partial");
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot is not installed";
+  EXPECT_EQ(f.gnuplot_note.find("failed"), std::string::npos) << f.gnuplot_note;
+  EXPECT_FALSE(f.pngs.empty()) << f.gnuplot_note;
+}
+
+// The report says when its data is simulated or its sessions incomplete, in report.md and report.html.
+TEST(Report, SaysWhenDataIsSimulatedOrIncomplete) {
+  Study s = thesis_design();
+  std::vector<TrialRecord> all = simulate(s, thesis_like_model(), 2, 9), kept;
+  int r1 = 0;
+  for (TrialRecord t : all) {
+    if (t.reader == "R1" && ++r1 > 20) continue;  // R1 stopped after 20 cases
+    if (t.reader == "R0") t.reader = "sim-001";
+    kept.push_back(t);
+  }
+  AnalysisOptions options;
+  options.run_gnuplot = false;
+  const ReportFiles f = write_report(analyse(kept, options), ::testing::TempDir() + "/study_report_caveats");
+  for (const std::string& file : {f.markdown, f.html}) {
+    std::ifstream in(file);
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_THAT(text.str(), ::testing::HasSubstr("Simulated data: 1 of 2 readers")) << file;
+    EXPECT_THAT(text.str(), ::testing::HasSubstr("Incomplete: readers answered between 20 and")) << file;
+  }
 }
 
 }  // namespace
