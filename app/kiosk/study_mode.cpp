@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "app/study/authoring.h"
+#include "app/study/study_file_edit.h"
 #include "platform/error.h"
 #include "study_scene_toml.h"
 
@@ -612,6 +613,7 @@ bool StudyMode::on_ui_event(const UiEvent& u, int w, int h) {
 void StudyMode::author_action(const ControlEvent& e) {
   const std::string a = e.control.substr(std::string("study.").size());
   dirty_ = true;
+  clock(e.time_ns);
   try {
     if (a == "author.select") {
       const int n = int(study_.cases.size());
@@ -684,7 +686,7 @@ void StudyMode::author_store(bool as_new) {
     d.secondary_question = "Click on the centre of the abnormality.";
   }
   d.method = method_code_of(current);
-  d.scene_toml = scene_to_toml(current, std::filesystem::path(opt_.study_path).parent_path().string());
+  d.scene_toml = scene_to_toml(current, std::filesystem::path(opt_.study_path).parent_path().string(), false);
   d.scene_file.clear();
   d.abnormal = mark_.has_value();
   d.mark = mark_;
@@ -699,7 +701,7 @@ void StudyMode::author_store(bool as_new) {
     id = d.id;
     study::edit_case(next, d);
   }
-  study::save_study_atomic(next, opt_.study_path);
+  save_case(next, as_new ? "" : id, id);
   study_ = std::move(next);
   selected_ = int(std::find_if(study_.cases.begin(), study_.cases.end(), [&](const study::Case& c) { return c.id == id; }) -
                   study_.cases.begin());
@@ -707,12 +709,31 @@ void StudyMode::author_store(bool as_new) {
   note(std::string(as_new ? "saved new case " : "updated case ") + id + " (" + d.method + ") to " + opt_.study_path, 0);
 }
 
+void StudyMode::save_case(const study::Study& next, const std::string& old_id, const std::string& new_id) {
+  // In place: only this case's block changes; comments, order and the other cases stay as written.
+  std::error_code ec;
+  if (!std::filesystem::exists(opt_.study_path, ec)) return study::save_study_atomic(next, opt_.study_path);
+  std::string block;
+  for (const study::Case& c : next.cases)
+    if (c.id == new_id) block = study::case_block(c);
+  const std::string text = read_scene_text(opt_.study_path);
+  study::save_study_text_atomic(study::splice_case(text, old_id, block), opt_.study_path);
+}
+
 void StudyMode::author_delete() {
   if (selected_ < 0) return note("no case selected", 0);
-  study::Study next = study_;
   const std::string id = study_.cases[size_t(selected_)].id;
+  // A deletion is confirmed by a second Ctrl+D (or study.author.delete) within kConfirmS.
+  const std::int64_t now = std::int64_t(last_t_ * 1e9);
+  if (delete_pending_ != id || now - delete_asked_ns_ > std::int64_t(kConfirmS * 1e9)) {
+    delete_pending_ = id;
+    delete_asked_ns_ = now;
+    return note("delete case " + id + "? Press Ctrl+D again to delete it", 0);
+  }
+  delete_pending_.clear();
+  study::Study next = study_;
   study::remove_case(next, id);
-  study::save_study_atomic(next, opt_.study_path);
+  save_case(next, id, "");
   study_ = std::move(next);
   note("deleted case " + id, 0);
   if (study_.cases.empty()) {

@@ -129,6 +129,10 @@ class StudyMode {
   void author_mark(double u, double v);
   void author_store(bool as_new);
   void author_delete();
+  void save_case(const study::Study& next, const std::string& old_id, const std::string& new_id);
+  static constexpr double kConfirmS = 5.0;
+  std::string delete_pending_;    // a case whose deletion waits for its confirmation
+  std::int64_t delete_asked_ns_ = 0;
 
   StudyModeOptions opt_;
   StudyHost host_;

@@ -26,7 +26,7 @@ toml::array vec(const Vec3& v) { return toml::array{tidy(v.x), tidy(v.y), tidy(v
 
 }  // namespace
 
-std::string scene_to_toml(const Scene& s, const std::string& relative_to_dir) {
+std::string scene_to_toml(const Scene& s, const std::string& relative_to_dir, bool with_image_size) {
   toml::table root;
 
   toml::table volume;
@@ -108,8 +108,10 @@ std::string scene_to_toml(const Scene& s, const std::string& relative_to_dir) {
   root.insert("effects", effects);
 
   toml::table quality;
-  quality.insert("width", s.quality.width);
-  quality.insert("height", s.quality.height);
+  if (with_image_size) {
+    quality.insert("width", s.quality.width);
+    quality.insert("height", s.quality.height);
+  }
   quality.insert("step_mm", tidy(s.quality.step_mm));
   quality.insert("samples_per_ray", s.quality.samples_per_ray);
   quality.insert("early_termination", tidy(s.quality.early_termination));

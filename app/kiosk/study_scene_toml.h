@@ -11,7 +11,9 @@ namespace fdvr {
 
 // Scene TOML that parse_scene_text reads back to the same scene. A volume file path is written relative to
 // `relative_to_dir` when that is given (study files keep their scans beside them), else as it is.
-std::string scene_to_toml(const Scene& scene, const std::string& relative_to_dir = "");
+// `with_image_size` false leaves quality.width/height out: a study case is shown at the reader's screen
+// (the study's image region), not at the size of the author's window.
+std::string scene_to_toml(const Scene& scene, const std::string& relative_to_dir = "", bool with_image_size = true);
 
 // "<FF|TFBB|DoF|TFBB+DoF>/<NCC|RFBO+|RFBO|YFCO>": TFBB when the effect is on and some material is blurred,
 // DoF when the lens has an aperture and DoF is not off, the chroma from the FBCC mode.

@@ -14,6 +14,7 @@ endif()
 add_library(focusdvr_study STATIC
   method_code.cpp
   study_file.cpp
+  study_file_edit.cpp
   authoring.cpp
   session.cpp
   study_db.cpp

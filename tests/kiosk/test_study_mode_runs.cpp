@@ -257,13 +257,14 @@ TEST(StudyKiosk, Kill9MidSessionAndResumeLosesNothingAnswered) {
 TEST(StudyKiosk, AuthorScriptAddsACaseThatParses) {
   const std::string dir = temp_dir("study-author");
   const std::string path = dir + "/a.toml";
-  write(path, "[study]\nname = \"authored\"\n" + study_case("original", false, false, 15));
+  const std::string comment = "# The author's own notes stay where they are.\n";
+  write(path, comment + "[study]\nname = \"authored\"\n" + study_case("original", false, false, 15));
   // Change the view, mark the image centre, size the circle, save as a new case, delete the original.
   write(dir + "/author.script",
         "0 aperture set 4\n0 camera.yaw add 30\n0 study.author.trial set 1\n"
         "converged study.pointer_u set 0.5\n+0 study.pointer_v set 0.5\n+0 study.author.mark trigger\n"
         "+0 study.author.circle set 12\n+0 study.author.new trigger\n"
-        "+100 study.author.select set 0\n+0 study.author.delete trigger\n");
+        "+100 study.author.select set 0\n+0 study.author.delete trigger\n+100 study.author.delete trigger\n");
   std::vector<std::string> a = {kBin, "--display", "headless", "--size", "128x96", "--snapshot-dir", dir, "--study",
                                 path, "--author", "--script", dir + "/author.script"};
   Child k = spawn(a, dir + "/log.txt");
@@ -271,6 +272,10 @@ TEST(StudyKiosk, AuthorScriptAddsACaseThatParses) {
   SKIP_WITHOUT_EGL(rc, dir + "/log.txt");
   ASSERT_EQ(rc, 0) << read_file(dir + "/log.txt");
   const study::Study s = study::load_study(path);  // the saved file parses
+  // Edited in place: the comment is still there, and the author's window size is not in the case.
+  const std::string text = read_file(path);
+  EXPECT_EQ(text.rfind(comment, 0), 0u) << text;
+  EXPECT_EQ(text.find("width = "), std::string::npos) << text;
   ASSERT_EQ(s.cases.size(), 1u) << read_file(dir + "/log.txt");
   const study::Case& c = s.cases[0];
   EXPECT_EQ(c.id, "case-002");

@@ -208,3 +208,45 @@ TEST(ScreenDistance, UsesTheShorterSide) {
 
 }  // namespace
 }  // namespace fdvr::study
+
+#include "app/study/study_file_edit.h"
+
+namespace fdvr::study {
+namespace {
+
+// One case's block is replaced, appended or removed; every other byte of the file stays as written.
+TEST(StudyFileEdit, OnlyTheEditedCaseChanges) {
+  const std::string head = "# notes of the author\n[study]\nname = \"s\"  # trailing comment\n\n";
+  auto block = [](const std::string& id, const std::string& q) {
+    return "[[case]]\nid = \"" + id + "\"\nmethod = \"FF/NCC\"\nprimary = \"" + q +
+           "\"\nsecondary = \"Where?\"\nabnormal = false\n[case.scene.volume]\nsource = \"phantom:sphere\"\n";
+  };
+  const std::string text = head + block("a", "A?") + "\n# ---- the second one ----\n" + block("b", "B?");
+  Case b = parse_study(text, "t").cases[1];
+  b.primary_question = "B, changed?";
+  const std::string edited = splice_case(text, "b", case_block(b));
+  EXPECT_EQ(edited.substr(0, text.find("[[case]]\nid = \"b\"")), text.substr(0, text.find("[[case]]\nid = \"b\"")))
+      << "everything before the edited case, its comment included, is unchanged";
+  const Study s = parse_study(edited, "edited");
+  ASSERT_EQ(s.cases.size(), 2u);
+  EXPECT_EQ(s.cases[0].primary_question, "A?");
+  EXPECT_EQ(s.cases[1].primary_question, "B, changed?");
+  // Editing the first case keeps the second case's introducing comment and text.
+  Case a = s.cases[0];
+  a.primary_question = "A, changed?";
+  const std::string e2 = splice_case(edited, "a", case_block(a));
+  EXPECT_NE(e2.find("\n# ---- the second one ----\n[[case]]"), std::string::npos) << e2;
+  EXPECT_EQ(parse_study(e2, "e2").cases[0].primary_question, "A, changed?");
+  // Removing a case removes its block only; appending adds at the end.
+  const std::string removed = splice_case(e2, "a", "");
+  EXPECT_EQ(removed.rfind(head, 0), 0u) << removed;
+  ASSERT_EQ(parse_study(removed, "r").cases.size(), 1u);
+  EXPECT_EQ(parse_study(removed, "r").cases[0].id, "b");
+  Case c = b;
+  c.id = "c";
+  EXPECT_EQ(parse_study(splice_case(removed, "", case_block(c)), "c").cases.size(), 2u);
+  EXPECT_THROW(splice_case(removed, "zz", ""), InputError);
+}
+
+}  // namespace
+}  // namespace fdvr::study
