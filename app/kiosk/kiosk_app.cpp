@@ -109,7 +109,8 @@ class Kiosk {
   // A still view still shows HUD and message changes (H, a pick's result, a message running out): the image
   // already in the texture is composited again with the overlays, nothing is rendered.
   std::string overlay_key(std::int64_t now) const {
-    return std::string(hud_visible_ ? "hud|" : "-|") + (now < message_until_ns_ ? message_ : "");
+    return std::string(hud_visible_ ? "hud|" : "-|") + (help_visible_ ? "help|" : "-|") +
+           (now < message_until_ns_ ? message_ : "");
   }
   void recomposite();
   HudModel hud_model() const;
@@ -140,6 +141,7 @@ class Kiosk {
   // Per-frame state.
   RenderParams params_;
   bool hud_visible_ = true, pick_pending_ = false;
+  bool help_visible_ = false;  // F1 / ?: the key help overlay (shown with the HUD)
   int snapshots_pending_ = 0, snapshot_count_ = 0;
   long frames_ = 0;
   QualityLevel level_;
@@ -270,7 +272,9 @@ void Kiosk::handle(const ControlEvent& e, bool from_user) {
   if (mode_ && mode_->intercept(e)) return;      // the mode's controls, or a control locked in this trial
   ControlRegistry& controls = view_.controls();
   const bool was_sweeping = controls.value("focus.sweep") != 0;
+  const double zoom_before = controls.value("camera.zoom");
   ControlOutcome out = controls.apply(e);
+  if (out.changed) keep_focus_through_zoom(controls, view_.view(), zoom_before);  // the focus stays on its point
   if (!out.known) {
     if (e.control.rfind("browser.", 0) == 0) return;  // the browser's controls, without a browser: nothing to do
     spdlog::warn("unknown control \"{}\" from {}", e.control, e.source);
@@ -491,6 +495,8 @@ HudModel Kiosk::hud_model() const {
   m.focus_mm = c.value("focus_distance");
   m.aperture_mm = c.value("aperture");
   m.half_range_mm = c.value("focus_half_range");
+  m.help = help_visible_;
+  m.n_max = view_.view().base().lens.n_max;
   m.tilt_x_deg = c.value("focus.tilt_x");
   m.tilt_y_deg = c.value("focus.tilt_y");
   const DepthRange dr = volume_depth_range(params_.camera, volume_);
@@ -534,6 +540,8 @@ HudModel Kiosk::hud_model() const {
   else std::snprintf(st, sizeof st, "converged %d, idle", accumulated);
   m.state = st;
   if (now_ns() < message_until_ns_) m.message = message_;
+  m.help = help_visible_;
+  m.n_max = view_->base().lens.n_max;
   return m;
 }
 
@@ -687,6 +695,7 @@ int Kiosk::run() {
       std::vector<SourcedEvent> events;
       source->poll(now, (view_.converged() || image_hidden) && (!mode_ || mode_->settled(now)), events);
       for (const SourcedEvent& e : events) handle(e.event, e.from_user);
+      if (source.get() == keyboard_ && keyboard_->keys().take_help_toggle()) help_visible_ = !help_visible_;
       if (source.get() == keyboard_ && keyboard_->keys().quit_requested()) {
         quit = true;
         break;

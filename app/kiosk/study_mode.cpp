@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "app/study/authoring.h"
+#include "app/study/study_file_edit.h"
 #include "platform/error.h"
 #include "study_scene_toml.h"
 
@@ -212,6 +213,17 @@ void StudyMode::observe(const ControlRegistry& controls, std::int64_t now_ns) {
   const Phase ph = session_->phase();
   const study::Case* c = session_->current_case();
   if (!c || c->trial != study::TrialType::Interactive || (ph != Phase::Viewing && ph != Phase::Marking)) return;
+  {  // the reader's compact lens readout (the HUD stays hidden in a study)
+    const int sel = int(controls.value("material.select"));
+    char line[200];
+    std::snprintf(line, sizeof line, "focus %.0f mm\naperture %.1f mm\nband +/-%.1f mm", controls.value("focus_distance"),
+                  controls.value("aperture"), controls.value("focus_half_range"));
+    lens_readout_ = line;
+    if (sel >= 0 && size_t(sel) < controls.material_names().size())
+      lens_readout_ += ", " + controls.material_names()[size_t(sel)] + " blur " +
+                       std::to_string(int(std::lround(controls.value("material." + std::to_string(sel) + ".blur"))));
+    dirty_ = true;
+  }
   std::vector<std::string> names = {"focus_distance", "aperture", "focus_half_range", "focus.tilt_x", "focus.tilt_y",
                                     "camera.rock"};
   for (size_t i = 0; i < controls.material_names().size(); ++i) names.push_back("material." + std::to_string(i) + ".blur");
@@ -462,7 +474,10 @@ StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
       } else {
         s.buttons = {button(ButtonSlot::Left, "yes", "Yes (Y)"), button(ButtonSlot::Right, "no", "No (N)")};
         if (s.footer.empty() && c->trial == study::TrialType::Interactive)
-          s.footer = "Interactive: focus F/V or the knob, aperture A/Z, material [ ] and its blur B or the knobs";
+          s.footer = "Focus F/V, aperture A/Z, band R/E, material [ ], blur B less / shift+B more, P pick focus; Y yes, N no";
+      }
+      if (c->trial == study::TrialType::Interactive && !lens_readout_.empty()) {
+        s.readout = lens_readout_;
       }
       if (c->arrow) s.arrow = std::array<float, 4>{px(c->arrow->from)[0], px(c->arrow->from)[1], px(c->arrow->to)[0], px(c->arrow->to)[1]};
       s.time_left_fraction = c->time_limit_s > 0 ? session_->time_left(t) / c->time_limit_s : -1;
@@ -596,7 +611,7 @@ bool StudyMode::on_ui_event(const UiEvent& u, int w, int h) {
     dirty_ = true;
     return true;
   }
-  // Interactive trials keep the kiosk's lens and blur keys (F/V, A/Z, [ ], B; N answers "no" here, so
+  // Interactive trials keep the kiosk's lens and blur keys (F/V, A/Z, [ ], B / shift+B; N answers "no" here, so
   // raising a material's blur is for the knobs), pick-to-focus (P, middle click); the registry filter above
   // refuses everything else.
   return false;
@@ -607,6 +622,7 @@ bool StudyMode::on_ui_event(const UiEvent& u, int w, int h) {
 void StudyMode::author_action(const ControlEvent& e) {
   const std::string a = e.control.substr(std::string("study.").size());
   dirty_ = true;
+  clock(e.time_ns);
   try {
     if (a == "author.select") {
       const int n = int(study_.cases.size());
@@ -679,7 +695,7 @@ void StudyMode::author_store(bool as_new) {
     d.secondary_question = "Click on the centre of the abnormality.";
   }
   d.method = method_code_of(current);
-  d.scene_toml = scene_to_toml(current, std::filesystem::path(opt_.study_path).parent_path().string());
+  d.scene_toml = scene_to_toml(current, std::filesystem::path(opt_.study_path).parent_path().string(), false);
   d.scene_file.clear();
   d.abnormal = mark_.has_value();
   d.mark = mark_;
@@ -694,7 +710,7 @@ void StudyMode::author_store(bool as_new) {
     id = d.id;
     study::edit_case(next, d);
   }
-  study::save_study_atomic(next, opt_.study_path);
+  save_case(next, as_new ? "" : id, id);
   study_ = std::move(next);
   selected_ = int(std::find_if(study_.cases.begin(), study_.cases.end(), [&](const study::Case& c) { return c.id == id; }) -
                   study_.cases.begin());
@@ -702,12 +718,31 @@ void StudyMode::author_store(bool as_new) {
   note(std::string(as_new ? "saved new case " : "updated case ") + id + " (" + d.method + ") to " + opt_.study_path, 0);
 }
 
+void StudyMode::save_case(const study::Study& next, const std::string& old_id, const std::string& new_id) {
+  // In place: only this case's block changes; comments, order and the other cases stay as written.
+  std::error_code ec;
+  if (!std::filesystem::exists(opt_.study_path, ec)) return study::save_study_atomic(next, opt_.study_path);
+  std::string block;
+  for (const study::Case& c : next.cases)
+    if (c.id == new_id) block = study::case_block(c);
+  const std::string text = read_scene_text(opt_.study_path);
+  study::save_study_text_atomic(study::splice_case(text, old_id, block), opt_.study_path);
+}
+
 void StudyMode::author_delete() {
   if (selected_ < 0) return note("no case selected", 0);
-  study::Study next = study_;
   const std::string id = study_.cases[size_t(selected_)].id;
+  // A deletion is confirmed by a second Ctrl+D (or study.author.delete) within kConfirmS.
+  const std::int64_t now = std::int64_t(last_t_ * 1e9);
+  if (delete_pending_ != id || now - delete_asked_ns_ > std::int64_t(kConfirmS * 1e9)) {
+    delete_pending_ = id;
+    delete_asked_ns_ = now;
+    return note("delete case " + id + "? Press Ctrl+D again to delete it", 0);
+  }
+  delete_pending_.clear();
+  study::Study next = study_;
   study::remove_case(next, id);
-  study::save_study_atomic(next, opt_.study_path);
+  save_case(next, id, "");
   study_ = std::move(next);
   note("deleted case " + id, 0);
   if (study_.cases.empty()) {
