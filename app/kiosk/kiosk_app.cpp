@@ -438,6 +438,21 @@ void Kiosk::dump_state() const {
   j["display"] = display_ ? display_->describe() : "";
   j["backend"] = backend_;
   j["present"] = transfer_ ? transfer_->describe() : "";
+  if (display_) {
+    const DisplayStats ds = display_->stats();
+    j["display_stats"] = {{"presents", ds.presents}, {"modesets", ds.modesets}, {"flips_queued", ds.flips_queued},
+                          {"flips_completed", ds.flips_completed}};
+  }
+#if FOCUSDVR_HAVE_INPUT
+  // Every bound device as the HUD shows it, with its counters: how a lab or an operator sees that a device
+  // was found, how often it was (re)connected and what it delivered.
+  j["devices"] = nlohmann::json::array();
+  if (hub_)
+    for (const DeviceStatus& d : hub_->device_status())
+      j["devices"].push_back({{"name", d.name}, {"driver", d.driver}, {"path", d.path}, {"state", to_string(d.state)},
+                              {"message", d.message}, {"replay", d.replay}, {"connects", d.connects},
+                              {"reports", d.reports}, {"ignored_reports", d.ignored_reports}, {"events", d.events}});
+#endif
   auto stats = [](const SampleWindow& w) {
     const std::vector<double> v = w.values();
     return nlohmann::json{{"count", w.total()}, {"mean", mean_of(v)}, {"p50", percentile(v, 0.5)}, {"p99", percentile(v, 0.99)}};

@@ -40,6 +40,15 @@ struct DisplayOptions {
   std::string kms_mode = "preferred";  // preferred | WIDTHxHEIGHT | WIDTHxHEIGHT@HZ
 };
 
+// What a backend counts while it runs (the state dump reports it): on KMS, modesets and page flips, so a flip
+// that never completes (a hung vblank) shows as a gap between flips queued and completed.
+struct DisplayStats {
+  std::uint64_t presents = 0;
+  std::uint64_t modesets = 0;         // KMS: drmModeSetCrtc (the first frame)
+  std::uint64_t flips_queued = 0;     // KMS: drmModePageFlip accepted
+  std::uint64_t flips_completed = 0;  // KMS: flip events received (vblank reached)
+};
+
 class Display {
  public:
   virtual ~Display() = default;
@@ -57,6 +66,7 @@ class Display {
   virtual void wait_events(double timeout_s) = 0;
   // EGL/GL vendor, renderer and version, and the mode: for the start-up log and the HUD.
   virtual std::string describe() const = 0;
+  virtual DisplayStats stats() const { return {}; }
 };
 
 // Opens the backend; `kind` Auto picks (see choose_display_kind). Throws std::runtime_error naming what failed

@@ -152,15 +152,18 @@ class KmsDisplay final : public Display {
     gbm_bo* next = gbm_surface_lock_front_buffer(gbm_surface_);
     if (!next) throw std::runtime_error("kms display: no front buffer after swap");
     uint32_t fb = fb_for(next);
+    ++stats_.presents;
     if (!mode_set_) {
       if (drmModeSetCrtc(fd_, crtc_id_, fb, 0, 0, &connector_id_, 1, &mode_) != 0)
         throw std::runtime_error(std::string("kms display: drmModeSetCrtc failed: ") + std::strerror(errno) +
                                  " (is another program, e.g. a desktop, the DRM master?)");
       mode_set_ = true;
+      ++stats_.modesets;
     } else {
       flip_pending_ = true;
       if (drmModePageFlip(fd_, crtc_id_, fb, DRM_MODE_PAGE_FLIP_EVENT, this) != 0)
         throw std::runtime_error(std::string("kms display: page flip failed: ") + std::strerror(errno));
+      ++stats_.flips_queued;
       while (flip_pending_) wait_flip(-1);  // the flip completes at vblank
     }
     if (bo_) gbm_surface_release_buffer(gbm_surface_, bo_);
@@ -171,6 +174,7 @@ class KmsDisplay final : public Display {
     pollfd p{fd_, POLLIN, 0};
     poll(&p, 1, int(timeout_s * 1000.0));
   }
+  DisplayStats stats() const override { return stats_; }
   std::string describe() const override {
     return "kms " + card_ + " " + connector_name_ + " " + std::to_string(mode_.hdisplay) + "x" +
            std::to_string(mode_.vdisplay) + "@" + std::to_string(refresh_of(mode_)).substr(0, 5) + "Hz; " +
@@ -238,7 +242,9 @@ class KmsDisplay final : public Display {
     drmEventContext ev{};
     ev.version = 2;
     ev.page_flip_handler = [](int, unsigned, unsigned, unsigned, void* data) {
-      static_cast<KmsDisplay*>(data)->flip_pending_ = false;
+      auto* self = static_cast<KmsDisplay*>(data);
+      self->flip_pending_ = false;
+      ++self->stats_.flips_completed;
     };
     drmHandleEvent(fd_, &ev);
   }
@@ -263,6 +269,7 @@ class KmsDisplay final : public Display {
   EglContext ctx_;
   EGLSurface surface_ = EGL_NO_SURFACE;
   bool mode_set_ = false, flip_pending_ = false;
+  DisplayStats stats_;
 };
 
 }  // namespace

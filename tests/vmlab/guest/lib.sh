@@ -1,0 +1,40 @@
+# Shared by the guest scripts (sourced; they run as root inside the guest, the host's root read-only around them).
+# $1 of the script is the run's folder (OUT), writable and shared with the host test; env.sh there says where the
+# build and the sources are.
+OUT="$1"
+# shellcheck disable=SC1091
+. "$OUT/env.sh"
+export PATH=/usr/sbin:/usr/bin:/sbin:/bin
+VT_STATE="$BUILD/tests/vmlab/vmlab-vt-state"
+KIOSK="$BUILD/app/kiosk/focusdvr"
+
+log() { echo "guest: $*"; }
+
+# Asks the host test to run QEMU monitor commands (one an argument; "sleep S" pauses) and waits until it has.
+ask_host() {
+  local name="$1"; shift
+  { printf '%s\n' "$@" > "$OUT/req.$name.tmp" && mv "$OUT/req.$name.tmp" "$OUT/req.$name"; } || {
+    log "cannot write to $OUT: giving up"; exit 1; }
+  local i=0
+  while [ ! -e "$OUT/ack.$name" ]; do
+    sleep 0.1; i=$((i + 1))
+    if [ $i -gt 300 ]; then log "host never answered $name: giving up"; exit 1; fi
+  done
+}
+
+# Waits until the kiosk's state dump (written on SIGUSR1) says `"KEY": VALUE`; gives up after N seconds.
+# The kiosk takes SIGUSR1 once it logs its display (before that the signal would end it).
+wait_dump() {
+  local pid="$1" dump="$2" pattern="$3" secs="$4" i=0
+  while ! grep -q 'display: ' "$OUT/kiosk.log" 2>/dev/null; do
+    kill -0 "$pid" 2>/dev/null || return 1
+    sleep 0.5
+  done
+  while [ $i -lt "$secs" ]; do
+    kill -USR1 "$pid" 2>/dev/null || return 1
+    sleep 1
+    grep -q "$pattern" "$dump" 2>/dev/null && return 0
+    i=$((i + 1))
+  done
+  return 1
+}
