@@ -52,3 +52,7 @@ find_package(CLI11 QUIET)
 target_link_libraries(focusdvr-input-monitor PRIVATE focusdvr_input $<$<TARGET_EXISTS:CLI11::CLI11>:CLI11::CLI11>)
 # The live back ends' enumeration is used by --list.
 target_include_directories(focusdvr-input-monitor PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+# Captures played through the kernel (/dev/uhid): the same hidraw/evdev nodes a real device makes (vmlab tests).
+add_executable(focusdvr-uhid-play tools/uhid_play.cpp)
+target_link_libraries(focusdvr-uhid-play PRIVATE focusdvr_input_core $<$<TARGET_EXISTS:CLI11::CLI11>:CLI11::CLI11>)

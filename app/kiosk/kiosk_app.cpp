@@ -154,6 +154,8 @@ class Kiosk {
   std::unique_ptr<StateSaver> saver_;
 #if FOCUSDVR_HAVE_INPUT
   std::unique_ptr<InputHub> hub_;
+  std::vector<std::string> logged_devices_;  // "name state path" as last logged, per hub entry
+  void log_device_changes();
 #endif
 #if FOCUSDVR_HAVE_STUDY
   std::unique_ptr<StudyMode> study_;  // --study: the case scenes, locked controls, the study screens
@@ -427,6 +429,28 @@ HudModel Kiosk::hud_model() const {
   return m;
 }
 
+#if FOCUSDVR_HAVE_INPUT
+// The journal gets every device arrival, loss and failure (the HUD shows only the present state): an operator
+// reading why a knob stopped finds the moment and the reason.
+void Kiosk::log_device_changes() {
+  const std::vector<DeviceStatus> st = hub_->device_status();
+  logged_devices_.resize(std::max(logged_devices_.size(), st.size()));
+  for (size_t i = 0; i < st.size(); ++i) {
+    const DeviceStatus& d = st[i];
+    const std::string key = d.name + " " + to_string(d.state) + " " + d.path + " " + std::to_string(d.connects);
+    if (key == logged_devices_[i]) continue;
+    logged_devices_[i] = key;
+    if (d.state == DeviceState::Connected)
+      spdlog::info("input: {} ({}) connected at {} (connection {})", d.name, d.driver, d.path, d.connects);
+    else if (d.state == DeviceState::Failed)
+      spdlog::warn("input: {} ({}) at {}: {}", d.name, d.driver, d.path, d.message);
+    else
+      spdlog::info("input: {} ({}) {} at {}{}", d.name, d.driver, to_string(d.state), d.path,
+                   d.message.empty() ? "" : ": " + d.message);
+  }
+}
+#endif
+
 void Kiosk::dump_state() const {
   if (opt_.dump_state_path.empty()) return;
   nlohmann::json j;
@@ -577,13 +601,6 @@ int Kiosk::run() {
   while (!g_quit) {
     std::int64_t now = now_ns();
     if (g_reload.exchange(false)) reload_config();
-    if (g_dump.exchange(false)) {
-      try {
-        dump_state();
-      } catch (const InputError& e) {
-        spdlog::error("SIGUSR1: {}", e.what());
-      }
-    }
     // 1. Controls from every source, in one stream.
     for (const UiEvent& u : display_->poll_events()) {
 #if FOCUSDVR_HAVE_STUDY
@@ -596,10 +613,21 @@ int Kiosk::run() {
     }
     if (keyboard_.quit_requested()) break;
 #if FOCUSDVR_HAVE_INPUT
-    if (hub_)
+    if (hub_) {
       for (const ControlEvent& e : hub_->poll(now)) handle(e, e.source.find("replay") == std::string::npos);
+      log_device_changes();
+    }
 #endif
     for (const ControlEvent& e : script_.poll(now, converged_)) handle(e, false);
+    // SIGUSR1's dump, once the input that arrived meanwhile (e.g. during a long frame) has been applied: it shows
+    // the state as of the signal, not as of the frame before.
+    if (g_dump.exchange(false)) {
+      try {
+        dump_state();
+      } catch (const InputError& e) {
+        spdlog::error("SIGUSR1: {}", e.what());
+      }
+    }
     if (cfg_.demo_after_min > 0) {
       if (!demo_active_ && now - last_user_ns_ > std::int64_t(cfg_.demo_after_min * 60e9)) {
         demo_ = ScriptPlayer(demo_script, now);

@@ -10,7 +10,10 @@
 exec </dev/console >/dev/console 2>&1
 arg() { for w in $(cat /proc/cmdline); do case "$w" in "$1="*) echo "${w#*=}";; esac; done; }
 # Modules in dependency order (listed by setup.sh with modprobe --show-depends).
-while read -r m; do insmod "/modules/$m" 2>/dev/null || echo "vmlab-init: insmod $m failed"; done < /modules/order
+while read -r m args; do
+  # shellcheck disable=SC2086
+  insmod "/modules/$m" $args 2>/dev/null || echo "vmlab-init: insmod $m failed"
+done < /modules/order
 if [ -n "$(arg vmlab.probe)" ]; then echo "VMLAB-PROBE-OK"; poweroff -f; fi
 mount -t 9p -o trans=virtio,version=9p2000.L,ro,msize=262144,cache=loose hostroot /newroot || {
   echo "vmlab-init: cannot mount the host root"; poweroff -f; }

@@ -45,8 +45,11 @@ fi
 
 # The initramfs: busybox, the init script and the modules in load order.
 modules=(virtio_pci virtio_gpu 9pnet_virtio 9p evdev hid_generic uhid uinput)
+# Module parameters. hid: the kernel leaves 046d:c626 (SpaceNavigator) and its kin to hid-lg, whose probe takes only
+# real USB devices (not uhid), so without this a virtual SpaceNavigator gets no driver and no hidraw node.
+declare -A params=([hid.ko]="ignore_special_drivers=1")
 initrd="$cache/initramfs-$kver.cpio.gz"
-stamp="$(cat "$here/guest-init.sh" "$busybox" | sha256sum | cut -c1-16)-${modules[*]}"
+stamp="$(cat "$here/guest-init.sh" "$here/setup.sh" "$busybox" | sha256sum | cut -c1-16)"
 if [ ! -f "$initrd" ] || [ "$(cat "$initrd.stamp" 2>/dev/null)" != "$stamp" ]; then
   tree="$cache/initramfs.tmp"
   rm -rf "$tree" && mkdir -p "$tree/bin" "$tree/modules"
@@ -62,7 +65,7 @@ if [ ! -f "$initrd" ] || [ "$(cat "$initrd.stamp" 2>/dev/null)" != "$stamp" ]; t
       *.ko.xz) xz -dc "$ko" > "$tree/modules/${name%.xz}"; name="${name%.xz}";;
       *) cp "$ko" "$tree/modules/$name";;
     esac
-    echo "$name" >> "$tree/modules/order"
+    echo "$name ${params[$name]:-}" >> "$tree/modules/order"
   done
   (cd "$tree" && find . | cpio -o -H newc --quiet | gzip -1) > "$initrd.tmp"
   mv "$initrd.tmp" "$initrd"

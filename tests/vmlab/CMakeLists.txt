@@ -13,12 +13,15 @@ set(FOCUSDVR_VMLAB_CACHE "${CMAKE_BINARY_DIR}/vmlab")
 
 add_executable(vmlab-vt-state vt_state.cpp)
 
-add_executable(test_vmlab test_vmlab_display.cpp vm_lab.cpp rgb_image.cpp)
+add_executable(test_vmlab test_vmlab_display.cpp test_vmlab_hid.cpp vm_lab.cpp rgb_image.cpp)
 target_link_libraries(test_vmlab PRIVATE GTest::gtest_main focusdvr_image_io nlohmann_json::nlohmann_json)
 target_include_directories(test_vmlab PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(test_vmlab PRIVATE FOCUSDVR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   FOCUSDVR_BUILD_DIR="${CMAKE_BINARY_DIR}" FOCUSDVR_VMLAB_CACHE="${FOCUSDVR_VMLAB_CACHE}")
 add_dependencies(test_vmlab focusdvr vmlab-vt-state)
+if(TARGET focusdvr-uhid-play)
+  add_dependencies(test_vmlab focusdvr-uhid-play)
+endif()
 
 add_test(NAME vmlab_setup COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/vmlab/setup.sh ${FOCUSDVR_VMLAB_CACHE})
 set_tests_properties(vmlab_setup PROPERTIES LABELS vmlab FIXTURES_SETUP vmlab SKIP_RETURN_CODE 77 TIMEOUT 300)
@@ -30,3 +33,4 @@ function(focusdvr_vmlab_group name suite)
                        SKIP_REGULAR_EXPRESSION "vmlab unavailable")
 endfunction()
 focusdvr_vmlab_group(display VmLabDisplay)
+focusdvr_vmlab_group(hid VmLabHid)

@@ -38,3 +38,33 @@ wait_dump() {
   done
   return 1
 }
+
+UHID_PLAY="$BUILD/input/focusdvr-uhid-play"
+FIXTURES="$SRC/tests/input/fixtures"
+
+# Waits until the kiosk (pid $1) has logged its display line: from then on it takes SIGUSR1.
+wait_kiosk_up() {
+  while ! grep -q 'display: ' "$OUT/kiosk.log" 2>/dev/null; do
+    kill -0 "$1" 2>/dev/null || return 1
+    sleep 0.5
+  done
+}
+
+# A fresh state dump from the running kiosk (pid $1) into $OUT/$2: removes the old one, asks with SIGUSR1 and waits
+# for the new one (written atomically, so once it exists it is whole).
+snapshot_dump() {
+  local pid="$1" name="$2" i=0
+  rm -f "$OUT/kiosk-state.json"
+  kill -USR1 "$pid" || return 1
+  while [ ! -e "$OUT/kiosk-state.json" ] && [ $i -lt 600 ]; do sleep 0.1; i=$((i + 1)); done
+  cp "$OUT/kiosk-state.json" "$OUT/$name"
+}
+
+# Waits until the kiosk's log has a line matching the regular expression $1; gives up after $2 seconds.
+wait_log() {
+  local i=0
+  while ! grep -q "$1" "$OUT/kiosk.log" 2>/dev/null; do
+    sleep 0.2; i=$((i + 1))
+    if [ $i -gt $(($2 * 5)) ]; then log "no \"$1\" in the kiosk log after $2 s"; return 1; fi
+  done
+}
