@@ -22,7 +22,7 @@ packages=(
   libsqlite3-dev libboost-math-dev gnuplot-nox
   # virtual hardware lab (scripts/vmlab: the kiosk and the input stack on a real kernel in a QEMU guest; the kernel
   # package itself is downloaded there with apt-get download, not installed)
-  qemu-system-x86 busybox-static cpio kmod
+  qemu-system-x86 busybox-static cpio kmod udev
   # hardening: libFuzzer harnesses (clang's -fsanitize=fuzzer runtime, OpenMP for clang)
   clang libclang-rt-14-dev libomp-dev
 )

@@ -9,6 +9,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 
@@ -18,6 +20,34 @@
 
 namespace fdvr {
 
+namespace {
+
+std::string sysfs_line(const std::string& path) {
+  std::string v;
+  if (FILE* f = std::fopen(path.c_str(), "r")) {
+    char buf[256];
+    if (std::fgets(buf, sizeof buf, f)) v = buf;
+    std::fclose(f);
+  }
+  while (!v.empty() && (v.back() == '\n' || v.back() == '\r')) v.pop_back();
+  return v;
+}
+
+// Name and IDs of /dev/input/NODE from /sys/class/input/NODE/device (readable by anyone).
+bool sysfs_identity(const std::string& node, DeviceIdentity& id) {
+  const std::string dir = "/sys/class/input/" + node + "/device/";
+  const std::string bus = sysfs_line(dir + "id/bustype"), vid = sysfs_line(dir + "id/vendor"),
+                    pid = sysfs_line(dir + "id/product");
+  if (bus.empty() || vid.empty() || pid.empty()) return false;
+  id.name = sysfs_line(dir + "name");
+  id.bus = std::uint16_t(std::strtoul(bus.c_str(), nullptr, 16));
+  id.vid = std::uint16_t(std::strtoul(vid.c_str(), nullptr, 16));
+  id.pid = std::uint16_t(std::strtoul(pid.c_str(), nullptr, 16));
+  return true;
+}
+
+}  // namespace
+
 std::vector<FoundDevice> enumerate_evdev() {
   std::vector<FoundDevice> found;
   DIR* dir = opendir("/dev/input");
@@ -26,7 +56,18 @@ std::vector<FoundDevice> enumerate_evdev() {
     if (std::strncmp(e->d_name, "event", 5) != 0) continue;
     std::string path = std::string("/dev/input/") + e->d_name;
     int fd = open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-    if (fd < 0) continue;  // no permission: not ours (see config/udev)
+    if (fd < 0) {
+      // No permission: still listed, from sysfs, so that a bound device says why it cannot be used (the reader's
+      // open fails with the udev hint) instead of silently never appearing.
+      if (errno == EACCES) {
+        FoundDevice f;
+        if (sysfs_identity(e->d_name, f.identity)) {
+          f.identity.path = path;
+          found.push_back(std::move(f));
+        }
+      }
+      continue;
+    }
     libevdev* dev = nullptr;
     if (libevdev_new_from_fd(fd, &dev) == 0) {
       FoundDevice f;
@@ -50,7 +91,9 @@ void run_evdev_reader(const DeviceConfig& config, const DeviceIdentity& id, std:
   int fd = open(id.path.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) fd = open(id.path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) {
-    hub.set_state(source, DeviceState::Failed, "cannot open " + id.path + ": " + std::strerror(errno), monotonic_now_ns());
+    hub.set_state(source, DeviceState::Failed,
+                  "cannot open " + id.path + " (" + std::strerror(errno) + "): install config/udev rules",
+                  monotonic_now_ns());
     return;
   }
   libevdev* dev = nullptr;

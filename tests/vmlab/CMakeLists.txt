@@ -14,7 +14,7 @@ set(FOCUSDVR_VMLAB_CACHE "${CMAKE_BINARY_DIR}/vmlab")
 add_executable(vmlab-vt-state vt_state.cpp)
 add_executable(vmlab-uinput uinput_devices.cpp)
 
-add_executable(test_vmlab test_vmlab_display.cpp test_vmlab_hid.cpp test_vmlab_evdev.cpp vm_lab.cpp rgb_image.cpp)
+add_executable(test_vmlab test_vmlab_display.cpp test_vmlab_hid.cpp test_vmlab_evdev.cpp test_vmlab_udev.cpp vm_lab.cpp rgb_image.cpp)
 target_link_libraries(test_vmlab PRIVATE GTest::gtest_main focusdvr_image_io nlohmann_json::nlohmann_json)
 target_include_directories(test_vmlab PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(test_vmlab PRIVATE FOCUSDVR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -36,3 +36,4 @@ endfunction()
 focusdvr_vmlab_group(display VmLabDisplay)
 focusdvr_vmlab_group(hid VmLabHid)
 focusdvr_vmlab_group(evdev VmLabEvdev)
+focusdvr_vmlab_group(udev VmLabUdev)
