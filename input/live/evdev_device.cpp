@@ -127,7 +127,9 @@ void run_evdev_reader(const DeviceConfig& config, const DeviceIdentity& id, std:
     int pr = poll(&p, 1, 100);
     if (pr < 0 && errno != EINTR) { why = std::strerror(errno); break; }
     if (pr <= 0) continue;
-    if (p.revents & (POLLERR | POLLHUP | POLLNVAL)) break;
+    // A removed device polls as POLLHUP together with the events still queued for this reader: read those
+    // first (the last turn before an unplug counts), then end.
+    const bool gone = (p.revents & (POLLERR | POLLHUP | POLLNVAL)) != 0;
     input_event ev;
     int rc;
     while ((rc = libevdev_next_event(dev, flag, &ev)) >= 0) {
@@ -141,6 +143,7 @@ void run_evdev_reader(const DeviceConfig& config, const DeviceIdentity& id, std:
     hub.set_counters(source, decoder.counters());
     hub.push(source, events);
     if (rc != -EAGAIN) { why = rc == -ENODEV ? "device gone" : std::strerror(-rc); break; }
+    if (gone) break;
   }
   if (config.grab) libevdev_grab(dev, LIBEVDEV_UNGRAB);
   libevdev_free(dev);

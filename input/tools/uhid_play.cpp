@@ -42,6 +42,7 @@ struct Options {
   double replug_after_ms = 1000;
   double speed = 1.0;
   double linger_ms = 500;
+  double unplug_settle_ms = 300;
 };
 
 class UhidDevice {
@@ -185,9 +186,18 @@ int play(const Options& o) {
   const std::int64_t first = rec.records.empty() ? 0 : rec.records.front().time_ns;
   auto start = Clock::now();
   long data = 0;
-  auto replug = [&](double after_ms) {
+  // hidapi (0.13) reports a removed device as soon as poll() says so, before the reports still queued on the
+  // node: a report sent in the last moment before a pull is lost, as it may be with a real cable. The player
+  // gives the reader time to take what was sent, so a test can count every report.
+  auto settle_then_destroy = [&] {
     const auto paused = Clock::now();
+    dev.service(o.unplug_settle_ms);
     dev.destroy();
+    start += Clock::now() - paused;
+  };
+  auto replug = [&](double after_ms) {
+    settle_then_destroy();
+    const auto paused = Clock::now();
     dev.service(after_ms);
     dev.create();
     if (!wait_reader()) return false;
@@ -200,7 +210,7 @@ int play(const Options& o) {
     const double wait_ms = std::chrono::duration<double, std::milli>(due - Clock::now()).count();
     if (wait_ms > 0) dev.service(wait_ms);
     if (r.kind == fdvr::RecordKind::Unplug) {
-      dev.destroy();
+      settle_then_destroy();
       unplugged = true;
       continue;
     }
@@ -235,6 +245,8 @@ int main(int argc, char** argv) {
                  "after creating the device (first and after each replug) wait up to this many seconds for SIGUSR1");
   app.add_option("--unplug-at", o.unplug_at, "destroy the device before this data report (from 0) and create it again");
   app.add_option("--replug-after-ms", o.replug_after_ms, "how long the device stays unplugged")->check(CLI::Range(0.0, 600000.0));
+  app.add_option("--unplug-settle-ms", o.unplug_settle_ms, "pause between the last report and an unplug")
+      ->check(CLI::Range(0.0, 60000.0));
   app.add_option("--speed", o.speed, "playback speed factor")->check(CLI::Range(0.01, 100.0));
   app.add_option("--linger-ms", o.linger_ms, "keep the device this long after the last report")->check(CLI::Range(0.0, 600000.0));
   CLI11_PARSE(app, argc, argv);

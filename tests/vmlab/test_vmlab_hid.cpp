@@ -16,7 +16,7 @@ class VmLabHid : public ::testing::Test {
   static void SetUpTestSuite() {
     skip_ = unavailable_reason();
     if (!skip_.empty()) return;
-    run_ = new RunResult(run_guest("hid", "hid.sh", 480));
+    run_ = new RunResult(run_guest("hid", "hid.sh", 480, {}, "320x200"));
   }
   static void TearDownTestSuite() {
     delete run_;

@@ -17,7 +17,7 @@ class VmLabUdev : public ::testing::Test {
   static void SetUpTestSuite() {
     skip_ = unavailable_reason();
     if (!skip_.empty()) return;
-    run_ = new RunResult(run_guest("udev", "udev.sh", 480));
+    run_ = new RunResult(run_guest("udev", "udev.sh", 480, {}, "320x200"));
   }
   static void TearDownTestSuite() {
     delete run_;

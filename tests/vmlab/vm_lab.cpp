@@ -128,7 +128,7 @@ std::string unavailable_reason() {
 }
 
 RunResult run_guest(const std::string& group, const std::string& guest_script, double timeout_s,
-                    const std::vector<std::string>& env) {
+                    const std::vector<std::string>& env, const std::string& screen) {
   RunResult r;
   r.out_dir = kCache + "/runs/" + group;
   const std::string wipe = "rm -rf '" + r.out_dir + "' && mkdir -p '" + r.out_dir + "'";
@@ -140,7 +140,7 @@ RunResult run_guest(const std::string& group, const std::string& guest_script, d
   }
   const std::string boot = std::string(FOCUSDVR_SOURCE_DIR) + "/scripts/vmlab/boot.sh";
   const std::string script = std::string(FOCUSDVR_SOURCE_DIR) + "/tests/vmlab/guest/" + guest_script;
-  std::vector<std::string> args = {"/bin/bash", boot, kCache, r.out_dir, script};
+  std::vector<std::string> args = {"/bin/bash", boot, kCache, r.out_dir, script, screen};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

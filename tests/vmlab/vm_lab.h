@@ -23,8 +23,10 @@ struct RunResult {
 // Boots the guest with `guest_script` (a file under tests/vmlab/guest/) and serves its requests until it powers
 // off or `timeout_s` passes. The run's folder is emptied first; `env` lines ("NAME=value") are written to
 // env.sh there for the guest script (BUILD, SRC and OUT are always set).
+// `screen` is virtio-gpu's size (the KMS mode the kiosk gets): the input groups use a small one, since every
+// frame the emulated CPU renders costs seconds.
 RunResult run_guest(const std::string& group, const std::string& guest_script, double timeout_s,
-                    const std::vector<std::string>& env = {});
+                    const std::vector<std::string>& env = {}, const std::string& screen = "640x400");
 
 // Helpers for the checks.
 std::string read_text(const std::string& path);
