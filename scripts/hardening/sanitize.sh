@@ -31,11 +31,13 @@ status=0
 # LeakSanitizer reports from an already unloaded library (no usable stack, so no suppression can name it without
 # hiding real leaks). Those tests run with leak detection off; ASan's memory errors and UBSan stay on for them.
 kiosk_runs='Kiosk(Headless|Window|Present|Replay|Watchdog)|StudyKiosk'
+# The vmlab label (a QEMU guest) is left out: the guest does not inherit these options, the emulated CPU makes
+# an instrumented kiosk far too slow, and the same code runs under ASan in the suites above.
 # shellcheck disable=SC2086
-ctest --test-dir "$dir" --output-on-failure -j"$jobs" -E "$kiosk_runs" ${CTEST_ARGS:-} || status=$?
+ctest --test-dir "$dir" --output-on-failure -j"$jobs" -E "$kiosk_runs" -LE vmlab ${CTEST_ARGS:-} || status=$?
 # shellcheck disable=SC2086
 ASAN_OPTIONS="detect_leaks=0:abort_on_error=1" ctest --test-dir "$dir" --output-on-failure -j"$jobs" -R "$kiosk_runs" \
-  ${CTEST_ARGS:-} || status=$?
+  -LE vmlab ${CTEST_ARGS:-} || status=$?
 end=$(date +%s)
 echo "sanitize.sh: build $((built - start)) s, tests $((end - built)) s, total $((end - start)) s (exit $status)"
 exit $status
