@@ -26,6 +26,9 @@ packages=(
   # DICOM networking and the study store (DCMTK dcmnet); peers in its tests: the Orthanc PACS, DCMTK's tools
   # (storescu, findscu, echoscu, dcmmkdir), pydicom to generate multi-frame and mosaic objects
   libdcmtk-dev dcmtk orthanc python3-pydicom
+  # virtual hardware lab (scripts/vmlab: the kiosk and the input stack on a real kernel in a QEMU guest; the kernel
+  # package itself is downloaded there with apt-get download, not installed)
+  qemu-system-x86 busybox-static cpio kmod udev
   # hardening: libFuzzer harnesses (clang's -fsanitize=fuzzer runtime, OpenMP for clang)
   clang libclang-rt-14-dev libomp-dev
 )

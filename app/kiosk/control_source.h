@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,8 @@ class ControlSource {
   // Whether it has played everything it will (scripts); live sources are always finished.
   virtual bool finished() const { return true; }
   virtual void hud_devices(std::vector<HudDevice>& out) const { (void)out; }
+  // Appends one object per device (name, driver, path, state, counters) to the state dump's "devices" array.
+  virtual void dump_devices(nlohmann::json& out) const { (void)out; }
 };
 
 // Keyboard and mouse of the display. UiEvents go to `intercept` first (the active kiosk mode's screens);

@@ -1,4 +1,5 @@
 // The input hub as a control source (built with the input library).
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include "control_source.h"
@@ -28,6 +29,13 @@ class HubSource : public ControlSource {
     log_device_changes(now_ns);
   }
 
+  void dump_devices(nlohmann::json& out) const override {
+    for (const DeviceStatus& d : hub_.device_status())
+      out.push_back({{"name", d.name}, {"driver", d.driver}, {"path", d.path}, {"state", to_string(d.state)},
+                     {"bindings", d.bindings}, {"message", d.message}, {"replay", d.replay}, {"connects", d.connects},
+                     {"reports", d.reports}, {"ignored_reports", d.ignored_reports}, {"events", d.events}});
+  }
+
   void hud_devices(std::vector<HudDevice>& out) const override {
     for (const DeviceStatus& d : hub_.device_status())
       out.push_back({d.name, std::string(to_string(d.state)) + " - " + d.bindings +
@@ -39,23 +47,25 @@ class HubSource : public ControlSource {
   // a few seconds on the HUD.
   void log_device_changes(std::int64_t now) {
     const std::vector<DeviceStatus> st = hub_.device_status();
-    states_.resize(st.size(), DeviceState::Waiting);
+    states_.resize(st.size(), {DeviceState::Waiting, 0});
     for (size_t i = 0; i < st.size(); ++i) {
       const DeviceStatus& d = st[i];
-      if (d.state == states_[i]) continue;
-      states_[i] = d.state;
+      if (d.state == states_[i].first && d.connects == states_[i].second) continue;
+      states_[i] = {d.state, d.connects};
       if (d.state != DeviceState::Connected && d.state != DeviceState::Disconnected && d.state != DeviceState::Failed)
         continue;
       const std::string what = d.name + " " + to_string(d.state) + " (" + d.bindings + ")";
-      if (d.state == DeviceState::Failed) spdlog::warn("device {} at {}: {}", what, d.path, d.message);
-      else spdlog::info("device {} at {}", what, d.path);
+      if (d.state == DeviceState::Failed) spdlog::warn("device {} at {} [{}]: {}", what, d.path, d.driver, d.message);
+      else if (d.state == DeviceState::Connected)
+        spdlog::info("device {} at {} [{}] (connection {})", what, d.path, d.driver, d.connects);
+      else spdlog::info("device {} at {} [{}]", what, d.path, d.driver);
       if (notice_) notice_(what, now);
     }
   }
 
   InputHub hub_;
   std::function<void(const std::string&, std::int64_t)> notice_;
-  std::vector<DeviceState> states_;  // as last logged, per hub source
+  std::vector<std::pair<DeviceState, long>> states_;  // state and connection count as last logged, per entry
 };
 
 }  // namespace

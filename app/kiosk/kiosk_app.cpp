@@ -127,8 +127,8 @@ class Kiosk {
   std::unique_ptr<KioskMode> mode_;  // --study: the case scenes, locked controls, the study screens
   FocusAlong along_;               // "focus along": the first of its two points (focus_tools.h)
   RockPlayer rock_;                // rocking: the converged poses and their playback (rocking.h)
-  bool mode_rock_started_ = false;
-  std::int64_t last_user_ns_ = 0;  // the last input a person gave (the idle rock starts after a while without)  // the mode's scene asked for rocking and got it
+  bool mode_rock_started_ = false;  // the mode's scene asked for rocking and got it
+  std::int64_t last_user_ns_ = 0;  // the last input a person gave (the idle rock starts after a while without)
   SampleWindow rock_present_ms_;   // playback: upload of the kept frame, draw, HUD and present
   InputPump input_;  // the renderer works on its worker while the display's input is read (and stamped) here
   std::unique_ptr<StateSaver> saver_;
@@ -545,6 +545,28 @@ HudModel Kiosk::hud_model() const {
   return m;
 }
 
+#if FOCUSDVR_HAVE_INPUT
+// The journal gets every device arrival, loss and failure (the HUD shows only the present state): an operator
+// reading why a knob stopped finds the moment and the reason.
+void Kiosk::log_device_changes() {
+  const std::vector<DeviceStatus> st = hub_->device_status();
+  logged_devices_.resize(std::max(logged_devices_.size(), st.size()));
+  for (size_t i = 0; i < st.size(); ++i) {
+    const DeviceStatus& d = st[i];
+    const std::string key = d.name + " " + to_string(d.state) + " " + d.path + " " + std::to_string(d.connects);
+    if (key == logged_devices_[i]) continue;
+    logged_devices_[i] = key;
+    if (d.state == DeviceState::Connected)
+      spdlog::info("input: {} ({}) connected at {} (connection {})", d.name, d.driver, d.path, d.connects);
+    else if (d.state == DeviceState::Failed)
+      spdlog::warn("input: {} ({}) at {}: {}", d.name, d.driver, d.path, d.message);
+    else
+      spdlog::info("input: {} ({}) {} at {}{}", d.name, d.driver, to_string(d.state), d.path,
+                   d.message.empty() ? "" : ": " + d.message);
+  }
+}
+#endif
+
 void Kiosk::dump_state() const {
   if (opt_.dump_state_path.empty()) return;
   nlohmann::json j;
@@ -557,6 +579,15 @@ void Kiosk::dump_state() const {
   j["display"] = present_ ? present_->display().describe() : "";
   j["backend"] = backend_;
   j["present"] = renderer_ && renderer_->presenting() ? renderer_->describe_present() : "";
+  if (present_) {
+    const DisplayStats ds = present_->display().stats();
+    j["display_stats"] = {{"presents", ds.presents}, {"modesets", ds.modesets}, {"flips_queued", ds.flips_queued},
+                          {"flips_completed", ds.flips_completed}};
+  }
+  // Every bound device as the HUD shows it, with its counters: how a lab or an operator sees that a device was
+  // found, how often it was (re)connected and what it delivered.
+  j["devices"] = nlohmann::json::array();
+  for (const auto& source : sources_) source->dump_devices(j["devices"]);
   auto stats = [](const SampleWindow& w) {
     const std::vector<double> v = w.values();
     return nlohmann::json{{"count", w.total()}, {"mean", mean_of(v)}, {"p50", percentile(v, 0.5)}, {"p99", percentile(v, 0.99)}};
@@ -680,13 +711,6 @@ int Kiosk::run() {
   while (!ServiceSignals::quit()) {
     std::int64_t now = now_ns();
     if (ServiceSignals::take_reload()) reload_config();
-    if (ServiceSignals::take_dump()) {
-      try {
-        dump_state();
-      } catch (const InputError& e) {
-        spdlog::error("SIGUSR1: {}", e.what());
-      }
-    }
     // 1. Controls from every source, in one stream.
     bool quit = false;
     // A mode's full-screen list hides the image: nothing is rendered, and scripts need not wait for it.
@@ -702,6 +726,15 @@ int Kiosk::run() {
       }
     }
     if (quit) break;
+    // SIGUSR1's dump, once the input that arrived meanwhile (e.g. during a long frame) has been applied: it shows
+    // the state as of the signal, not as of the frame before.
+    if (ServiceSignals::take_dump()) {
+      try {
+        dump_state();
+      } catch (const InputError& e) {
+        spdlog::error("SIGUSR1: {}", e.what());
+      }
+    }
     view_.advance_sweep(now);
     // 2. Pick-to-focus acts on the current view (full resolution, screen centre or pointer).
     if (pick_pending_) pick_focus(now);
