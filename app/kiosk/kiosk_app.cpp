@@ -540,32 +540,8 @@ HudModel Kiosk::hud_model() const {
   else std::snprintf(st, sizeof st, "converged %d, idle", accumulated);
   m.state = st;
   if (now_ns() < message_until_ns_) m.message = message_;
-  m.help = help_visible_;
-  m.n_max = view_->base().lens.n_max;
   return m;
 }
-
-#if FOCUSDVR_HAVE_INPUT
-// The journal gets every device arrival, loss and failure (the HUD shows only the present state): an operator
-// reading why a knob stopped finds the moment and the reason.
-void Kiosk::log_device_changes() {
-  const std::vector<DeviceStatus> st = hub_->device_status();
-  logged_devices_.resize(std::max(logged_devices_.size(), st.size()));
-  for (size_t i = 0; i < st.size(); ++i) {
-    const DeviceStatus& d = st[i];
-    const std::string key = d.name + " " + to_string(d.state) + " " + d.path + " " + std::to_string(d.connects);
-    if (key == logged_devices_[i]) continue;
-    logged_devices_[i] = key;
-    if (d.state == DeviceState::Connected)
-      spdlog::info("input: {} ({}) connected at {} (connection {})", d.name, d.driver, d.path, d.connects);
-    else if (d.state == DeviceState::Failed)
-      spdlog::warn("input: {} ({}) at {}: {}", d.name, d.driver, d.path, d.message);
-    else
-      spdlog::info("input: {} ({}) {} at {}{}", d.name, d.driver, to_string(d.state), d.path,
-                   d.message.empty() ? "" : ": " + d.message);
-  }
-}
-#endif
 
 void Kiosk::dump_state() const {
   if (opt_.dump_state_path.empty()) return;
