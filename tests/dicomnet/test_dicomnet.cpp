@@ -180,6 +180,26 @@ TEST_F(WithOrthanc, GetBringsTheSeriesOnTheSameAssociation) {
   expect_complete_series(*s);
 }
 
+// The same from the command line: focusdvr-dicom find prints JSON on stdout (logs on stderr), move --receive runs our
+// SCP while the PACS sends, list shows the series ready.
+TEST_F(WithOrthanc, CommandLineFindMoveList) {
+  test::TempDir tmp;
+  const std::string base = std::string(FOCUSDVR_DICOM_BIN) + " --store " + tmp.file("store") + " --port " +
+                           std::to_string(scp_port_) + " --pacs ORTHANC@127.0.0.1:" +
+                           std::to_string(orthanc_->dicom_port());
+  std::string out;
+  ASSERT_EQ(test::run_command(base + " find 2>/dev/null", &out), 0) << out;
+  EXPECT_THAT(out, HasSubstr("\"study_uid\": \"" + study_uid() + "\""));
+  EXPECT_EQ(out.find("patient_id"), std::string::npos);  // not without --show-patient
+  ASSERT_EQ(test::run_command(base + " find --study " + study_uid() + " 2>/dev/null", &out), 0) << out;
+  EXPECT_THAT(out, HasSubstr("\"series_uid\": \"" + series_uid() + "\""));
+  ASSERT_EQ(test::run_command(base + " move --receive --study " + study_uid() + " 2>/dev/null", &out), 0) << out;
+  EXPECT_THAT(out, HasSubstr("\"completed\":28"));
+  ASSERT_EQ(test::run_command(base + " list 2>/dev/null", &out), 0) << out;
+  EXPECT_THAT(out, HasSubstr("\"state\": \"ready\""));
+  EXPECT_THAT(out, HasSubstr("\"instances\": 28"));
+}
+
 TEST_F(WithOrthanc, EchoAndAnUnknownPeerFailWithAMessage) {
   EXPECT_NO_THROW(dicomnet::echo(pacs()));
   dicomnet::Peer nobody = pacs();
