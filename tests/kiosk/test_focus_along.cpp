@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "app/kiosk/controls.h"
+#include "app/kiosk/study_layout.h"
 #include "app/kiosk/view_state.h"
 #include "app/scene/phantoms.h"
 #include "app/scene/scene_build.h"
@@ -26,7 +27,11 @@ TEST(FocusAlongHeadless, TwoPicksTiltThePlaneThroughBoth) {
                                          "camera.distance=420", "lens.aperture_mm=40"};
   Scene scene = parse_scene_text(apply_overrides("", sets), "<built-in>");
   Volume v = load_scene_volume(scene);
-  const int W = 160, H = 120;
+  // The author mode renders the case into the study's image region of the 160x120 window (study_layout.h), and
+  // its crosshair is in that region's coordinates.
+  const int window_w = 160, window_h = 120;
+  const PixelRect region = study_layout(window_w, window_h, 1.0).image;
+  const int W = int(region.width()), H = int(region.height());
   KioskView view(scene, v, W, H);
   ControlRegistry c;
   view.configure(c);
@@ -55,7 +60,7 @@ TEST(FocusAlongHeadless, TwoPicksTiltThePlaneThroughBoth) {
   std::ofstream(dir + "/k.toml") << "[render]\nrefine_frames = 2\n";
   std::ofstream(dir + "/along.script") << script << "converged snapshot trigger\n";
   std::vector<std::string> args = {FOCUSDVR_KIOSK_BIN, "--config", dir + "/k.toml", "--study", dir + "/empty.toml",
-                                   "--author", "--display", "headless", "--size", std::to_string(W) + "x" + std::to_string(H),
+                                   "--author", "--display", "headless", "--size", std::to_string(window_w) + "x" + std::to_string(window_h),
                                    "--snapshot-dir", dir, "--script", dir + "/along.script", "--dump-state",
                                    dir + "/state.json"};
   for (const std::string& s : sets) args.insert(args.end(), {"--set", s});

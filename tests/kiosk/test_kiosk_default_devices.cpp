@@ -25,8 +25,9 @@ struct KioskRun {
 KioskRun replay(const std::string& tag, const std::vector<std::string>& captures, const std::vector<std::string>& extra = {}) {
   const std::string dir = temp_dir("default_devices_" + tag);
   const std::string fixtures = std::string(FOCUSDVR_SOURCE_DIR) + "/tests/input/fixtures/";
-  // The longest capture lasts 2 s: a script event at 2.5 s keeps the headless kiosk running until it has played.
-  std::ofstream(dir + "/wait.script") << "2500 camera.zoom add 0\n";
+  // The longest capture (powermate.evemu) lasts 4.1 s: a script event at 4.6 s keeps the headless kiosk running
+  // until every capture has played.
+  std::ofstream(dir + "/wait.script") << "4600 camera.zoom add 0\n";
   std::vector<std::string> a = {FOCUSDVR_KIOSK_BIN, "--display", "headless", "--size", "64x48", "--backend", "cpu",
                                 "--set", "volume.phantom_size=32", "--set", "lens.aperture_mm=0", "--snapshot-dir", dir, "--script", dir + "/wait.script",
                                 "--dump-state", dir + "/dump.json"};
