@@ -8,7 +8,8 @@
 #   sm16/        the renderer on 16 SMs through a CUDA green context (the embedded proxy), 1080p
 #   baseline/    with BASE_SRC set (a source tree of an earlier commit): that code's bench on the same cells
 # Usage (source tree in SRC, default .; scans in DATA, default .device-data; header-only deps in .deps):
-#   SRC=.gpu-tree bash .gpu-tree/scripts/device/gpu-perf.sh [quick]
+#   SRC=.gpu-tree bash .gpu-tree/scripts/device/gpu-perf.sh [full|quick|mini]
+# (quick: 3 repeats, no CPU suite; mini: the smallest report naming every target, for a short device call)
 # Everything lands in $OUT (8 files at most): perf.log, build.log, registers.txt and one tarball per report.
 set -uo pipefail
 OUT=${OUT:-out-perf}
@@ -33,7 +34,7 @@ cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFOCUSDVR_CUDA=
   -DFOCUSDVR_GTEST_SOURCE_DIR="$root/.deps/googletest" -DFOCUSDVR_SHARED_DATA="$data" >/tmp/gpu-perf-configure.log 2>&1 \
   || { tail -40 /tmp/gpu-perf-configure.log; exit 1; }
 targets="focusdvr-bench test_gpu_agreement"
-[ "$mode" = quick ] || targets="$targets test_renderer"
+[ "$mode" = full ] && targets="$targets test_renderer"
 # shellcheck disable=SC2086
 # The baseline (the code before these changes, BASE_SRC) builds beside it, for a same-run before/after.
 base_src=${BASE_SRC:-}
@@ -58,7 +59,34 @@ mkdir -p "$rep"
 scenes=phantom-thesis,ct-angio-avm,phantom-large
 methods=full-focus,stochastic,stochastic-coherent,full-kernel,full-pipeline
 reps=5
-if [ "$mode" = quick ]; then reps=3; fi
+if [ "$mode" != full ]; then reps=3; fi
+if [ "$mode" = mini ]; then
+  # The smallest report that still names every target: for a call with only a few minutes of device time.
+  step "mini: skipping on, 1080p (+ texture ceiling)"
+  "$bench" --data "$data" --backends cuda --scenes "$scenes" --sizes 1920x1080 --methods "$methods" --repeats 3 \
+    --out "$rep/skip-on" 2>&1 | grep -vE "^scene "
+  pack() { tar -C "$rep" -czf "$OUT/report-$1.tgz" "$1" && rm -rf "${rep:?}/$1/"*.png; }
+  pack skip-on
+  step "mini: 16 SMs"
+  "$bench" --data "$data" --backends cuda-sm16 --scenes ct-angio-avm --sizes 1920x1080 \
+    --methods full-focus,stochastic,full-pipeline --repeats 3 --texture-ceiling none --out "$rep/sm16" 2>&1 | grep -vE "^scene "
+  pack sm16
+  step "mini: skipping off, 512x512"
+  "$bench" --data "$data" --backends cuda --scenes phantom-thesis,ct-angio-avm --sizes 512x512 \
+    --methods full-focus,stochastic,stochastic-coherent,full-kernel --repeats 3 --texture-ceiling none \
+    --set quality.empty_space_skipping=false --out "$rep/skip-off" 2>&1 | grep -vE "^scene "
+  pack skip-off
+  step "mini: n = 30 everywhere"
+  "$bench" --data "$data" --backends cuda --scenes phantom-thesis --sizes 512x512 --methods stochastic,full-kernel \
+    --repeats 3 --texture-ceiling none --set lens.aperture_mm=300 --out "$rep/n30" 2>&1 | grep -vE "^scene "
+  pack n30
+  for d in skip-on sm16 skip-off n30; do
+    echo "--- $d"
+    [ -f "$rep/$d/report.md" ] && sed -n '/## The thesis/,$p' "$rep/$d/report.md" | grep -E "^\| [a-z]" | cut -c1-220
+  done
+  echo "done in $(($(date +%s) - t0)) s"
+  exit 0
+fi
 step "skipping on"
 "$bench" --data "$data" --backends cuda --scenes "$scenes" --sizes 512x512,1920x1080 \
   --methods "$methods,progressive-stochastic,progressive-stochastic-coherent" --progressive 1,2,4,8 \
@@ -91,7 +119,7 @@ step "skipping off (every method)"
   --methods "$methods,random,stochastic-no-reflection" \
   --repeats 3 --texture-ceiling none --set quality.empty_space_skipping=false --out "$rep/skip-off" 2>&1 | grep -vE "^scene "
 pack skip-off
-if [ "$mode" != quick ]; then
+if [ "$mode" = full ]; then
   step "renderer suite (CPU) on this machine"
   "$build/tests/kernels/test_renderer" 2>&1 | tail -3
 fi
