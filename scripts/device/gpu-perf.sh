@@ -9,7 +9,8 @@
 #   baseline/    with BASE_SRC set (a source tree of an earlier commit): that code's bench on the same cells
 # Usage (source tree in SRC, default .; scans in DATA, default .device-data; header-only deps in .deps):
 #   SRC=.gpu-tree bash .gpu-tree/scripts/device/gpu-perf.sh [full|quick|mini]
-# (quick: 3 repeats, no CPU suite; mini: the smallest report naming every target, for a short device call)
+# (quick: 3 repeats, no CPU suite; mini: the smallest report naming every target, for a short device call;
+#  micro: only the bench, the two 1080p frame-time targets, the ceiling and the proxy)
 # Everything lands in $OUT (8 files at most): perf.log, build.log, registers.txt and one tarball per report.
 set -uo pipefail
 OUT=${OUT:-out-perf}
@@ -34,6 +35,7 @@ cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFOCUSDVR_CUDA=
   -DFOCUSDVR_GTEST_SOURCE_DIR="$root/.deps/googletest" -DFOCUSDVR_SHARED_DATA="$data" >/tmp/gpu-perf-configure.log 2>&1 \
   || { tail -40 /tmp/gpu-perf-configure.log; exit 1; }
 targets="focusdvr-bench test_gpu_agreement"
+[ "$mode" = micro ] && targets="focusdvr-bench"
 [ "$mode" = full ] && targets="$targets test_renderer"
 # shellcheck disable=SC2086
 # The baseline (the code before these changes, BASE_SRC) builds beside it, for a same-run before/after.
@@ -51,8 +53,10 @@ cmake --build "$build" --target $targets -j"$(nproc)" >"$OUT/build.log" 2>&1 \
 grep -E "Compiling entry|Used [0-9]+ registers" "$OUT/build.log" \
   | sed -E 's/.*Compiling entry function .([A-Za-z0-9_]+).*/\1/; s/.*Used ([0-9]+) registers.*/\1 registers/' \
   | paste - - | sort -u > "$OUT/registers.txt"
-step "CPU vs CUDA"
-"$build/tests/kernels/test_gpu_agreement" 2>&1 | grep -vE '^\[ *(RUN|OK) '
+if [ "$mode" != micro ]; then
+  step "CPU vs CUDA"
+  "$build/tests/kernels/test_gpu_agreement" 2>&1 | grep -vE '^\[ *(RUN|OK) '
+fi
 bench="$build/app/bench/focusdvr-bench"
 rep=$OUT/reports
 mkdir -p "$rep"
@@ -60,6 +64,16 @@ scenes=phantom-thesis,ct-angio-avm,phantom-large
 methods=full-focus,stochastic,stochastic-coherent,full-kernel,full-pipeline
 reps=5
 if [ "$mode" != full ]; then reps=3; fi
+if [ "$mode" = micro ]; then
+  # Minutes of device time only: the two frame-time targets, the ceiling and the proxy, nothing else.
+  "$bench" --data "$data" --backends cuda,cuda-sm16 --scenes ct-angio-avm,phantom-large --sizes 1920x1080 \
+    --methods full-focus,stochastic,full-pipeline --repeats 3 --texture-ceiling 256,512 --out "$rep/micro" 2>&1 \
+    | grep -vE "^scene "
+  tar -C "$rep" -czf "$OUT/report-micro.tgz" micro
+  grep -E "^\| [a-z]" "$rep/micro/report.md" | cut -c1-200
+  echo "done in $(($(date +%s) - t0)) s"
+  exit 0
+fi
 if [ "$mode" = mini ]; then
   # The smallest report that still names every target: for a call with only a few minutes of device time.
   step "mini: skipping on, 1080p (+ texture ceiling)"
