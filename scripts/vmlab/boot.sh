@@ -5,6 +5,9 @@
 # QEMU's monitor socket (monitor.sock: screendump, sendkey) live. Returns when the guest has powered off.
 set -euo pipefail
 cache="$(realpath "$1")" out="$(realpath "$2")" script="$(realpath "$3")" size="${4:-640x400}"
+# The checkout (sources, build, the lab's cache) is shared at its own path too: the guest puts fresh tmpfs folders
+# over /tmp, /run and /var/tmp, which would hide a checkout that lives under one of them.
+tree="$(realpath "$(dirname "$0")/../..")"
 # shellcheck disable=SC1091
 . "$cache/ready"
 accel_opts=(-accel tcg,thread=single -cpu max)
@@ -18,6 +21,8 @@ exec "$qemu" "${accel_opts[@]}" -m "${FOCUSDVR_VMLAB_MEM:-1024}" -smp 1 -nodefau
   -fsdev local,id=hostroot,path=/,security_model=none,readonly=on,multidevs=remap \
   -device virtio-9p-pci,fsdev=hostroot,mount_tag=hostroot \
   -fsdev "local,id=vmlabout,path=$out,security_model=none" \
+  -fsdev "local,id=vmlabsrc,path=$tree,security_model=none,readonly=on" \
+  -device virtio-9p-pci,fsdev=vmlabsrc,mount_tag=vmlabsrc \
   -device virtio-9p-pci,fsdev=vmlabout,mount_tag=vmlabout \
   -kernel "$kernel" -initrd "$initrd" \
-  -append "console=ttyS0 quiet loglevel=4 panic=-1 vmlab.out=$out vmlab.script=$script"
+  -append "console=ttyS0 quiet loglevel=4 panic=-1 vmlab.src=$tree vmlab.out=$out vmlab.script=$script"

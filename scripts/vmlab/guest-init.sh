@@ -2,7 +2,8 @@
 # PID 1 of the lab's guest (busybox, in the initramfs built by setup.sh). Loads the few modules the lab needs,
 # mounts the host's root read-only over virtio-9p, gives it fresh proc/sys/dev and writable tmpfs folders, mounts
 # the run's output folder writable at its own host path, and runs the guest script named on the kernel command
-# line (vmlab.script=) inside that root. Then it powers the machine off: QEMU exits when the script is done.
+# line (vmlab.script=) inside that root. The checkout is mounted again at its own path (vmlab.src=). Then it
+# powers the machine off: QEMU exits when the script is done.
 /bin/busybox mkdir -p /proc /sys /dev /newroot
 /bin/busybox mount -t proc proc /proc
 /bin/busybox mount -t sysfs sys /sys
@@ -26,6 +27,9 @@ mount -t tmpfs -o mode=1777 tmp /newroot/tmp
 mount -t tmpfs -o mode=0755 run /newroot/run
 mount -t tmpfs -o mode=1777 vartmp /newroot/var/tmp
 mount -t tmpfs -o mode=1777 shm /newroot/dev/shm
+src="$(arg vmlab.src)"  # the checkout, at its host path (it may lie under a folder the tmpfs mounts hide)
+[ -n "$src" ] && mkdir -p "/newroot$src" 2>/dev/null
+[ -n "$src" ] && mount -t 9p -o trans=virtio,version=9p2000.L,ro,msize=262144,cache=loose vmlabsrc "/newroot$src"
 out="$(arg vmlab.out)"
 [ -n "$out" ] && mkdir -p "/newroot$out" 2>/dev/null; [ -n "$out" ] && mount -t 9p -o trans=virtio,version=9p2000.L,msize=262144,cache=none vmlabout "/newroot$out"
 script="$(arg vmlab.script)"

@@ -323,7 +323,7 @@ TEST(StudyTrust, AKeyPressedDuringASlowFrameKeepsItsTime) {
   c.replace(c.find("trial = \"still\""), 15, "trial = \"interactive\"");
   c.replace(c.find("phantom_size = 48"), 17, "phantom_size = 128");
   // The per-pixel reference caster: the SIMD full-focus caster would make these frames too fast to test anything.
-  c.replace(c.find("early_termination = 0.5"), 23, "early_termination = 1.0\nstep_mm = 0.15\ncpu_caster = \"reference\"");
+  c.replace(c.find("early_termination = 0.5"), 23, "early_termination = 1.0\nstep_mm = 0.08\ncpu_caster = \"reference\"");
   write(path, "[study]\nname = \"keys\"\nimage_aspect = 1.0\n" + c);
   // Full resolution also while moving: every frame is a slow one.
   write(dir + "/kiosk.toml", "[render]\nbackend = \"cpu\"\nrefine_frames = 2\nmin_scale = 1.0\nmax_step_factor = 1.0\n");
