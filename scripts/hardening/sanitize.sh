@@ -30,7 +30,8 @@ status=0
 # Tests that run the kiosk program load Mesa's EGL/llvmpipe driver, which leaves two 56-byte blocks at exit that
 # LeakSanitizer reports from an already unloaded library (no usable stack, so no suppression can name it without
 # hiding real leaks). Those tests run with leak detection off; ASan's memory errors and UBSan stay on for them.
-kiosk_runs='Kiosk(Headless|Window|Present|Replay|Watchdog)|StudyKiosk'
+kiosk_runs='Kiosk(Headless|Window|Present|Replay|Watchdog|DefaultDevices|StillView|Browser|Messages)|StudyKiosk|StudyTrust|'\
+'RockingHeadless|FocusAlongHeadless'
 # The vmlab label (a QEMU guest) is left out: the guest does not inherit these options, the emulated CPU makes
 # an instrumented kiosk far too slow, and the same code runs under ASan in the suites above.
 # shellcheck disable=SC2086
