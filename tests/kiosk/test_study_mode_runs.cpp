@@ -101,18 +101,22 @@ TEST(StudyKiosk, ScriptedSessionProducesTheExpectedRecords) {
     study::StudyDb db(study::default_database_path(path));
     order = db.open_session(st, "reader-7", 12345).plan.order;
   }
+  // Each answer waits for "converged" (the image shown, drawn and past the pointer guard), not for a fixed
+  // delay after the show press: on a loaded machine the image can take longer than any fixed delay to appear,
+  // and a press before it is (rightly) not counted.
   std::string script = "converged study.show trigger\n";
   for (size_t i = 0; i < order.size(); ++i) {
     if (i > 0) script += kNextCase;
     const std::string& id = order[i];
-    if (id == "no-answer") script += "+200 focus_distance add 10\n+200 study.no trigger\n";  // still: focus refused
+    if (id == "no-answer") script += "+200 focus_distance add 10\nconverged study.no trigger\n";  // still: refused
     if (id == "yes-click")
-      script += "+200 study.yes trigger\n+200 study.pointer_u set 0.5\n+0 study.pointer_v set 0.5\n+0 study.click trigger\n";
-    if (id == "changed") script += "+200 study.yes trigger\n+300 study.no trigger\n";
+      script += "converged study.yes trigger\nconverged study.pointer_u set 0.5\n+0 study.pointer_v set 0.5\n"
+                "+0 study.click trigger\n";
+    if (id == "changed") script += "converged study.yes trigger\nconverged study.no trigger\n";
     if (id == "primary-timeout") script += "+2000 study.pointer_u add 0\n";
-    if (id == "secondary-timeout") script += "+200 study.yes trigger\n+2500 study.pointer_u add 0\n";
+    if (id == "secondary-timeout") script += "converged study.yes trigger\n+2500 study.pointer_u add 0\n";
     if (id == "interactive")
-      script += "+200 focus_distance add 10\n+200 aperture set 5\n+200 camera.yaw add 10\n+200 study.no trigger\n";
+      script += "+200 focus_distance add 10\n+200 aperture set 5\n+200 camera.yaw add 10\nconverged study.no trigger\n";
   }
   write(dir + "/s.script", script);
   Child k = spawn(kiosk_args(dir, path, dir + "/s.script"), dir + "/log.txt");

@@ -299,7 +299,7 @@ std::string find_program(const std::vector<std::string>& candidates) {
 
 // Point 2: a key pressed while a slow frame renders keeps the time it was pressed. The real window backend
 // (GLFW) under Xvfb, real key presses through XTest (xdotool), an interactive case whose focus a script keeps
-// changing so that frames render back to back at full resolution (about 0.3-0.5 s each on two cores). The answers
+// changing so that frames render back to back at full resolution (about 0.5-0.8 s each on two cores). The answers
 // stored for the two keys (Y, then N) must carry the time the test pressed them, not the end of the frame.
 TEST(StudyTrust, AKeyPressedDuringASlowFrameKeepsItsTime) {
   const std::string xvfb = find_program({"/usr/bin/Xvfb", "/usr/local/bin/Xvfb"});
@@ -323,7 +323,7 @@ TEST(StudyTrust, AKeyPressedDuringASlowFrameKeepsItsTime) {
   c.replace(c.find("trial = \"still\""), 15, "trial = \"interactive\"");
   c.replace(c.find("phantom_size = 48"), 17, "phantom_size = 128");
   // The per-pixel reference caster: the SIMD full-focus caster would make these frames too fast to test anything.
-  c.replace(c.find("early_termination = 0.5"), 23, "early_termination = 1.0\nstep_mm = 0.08\ncpu_caster = \"reference\"");
+  c.replace(c.find("early_termination = 0.5"), 23, "early_termination = 1.0\nstep_mm = 0.05\ncpu_caster = \"reference\"");
   write(path, "[study]\nname = \"keys\"\nimage_aspect = 1.0\n" + c);
   // Full resolution also while moving: every frame is a slow one.
   write(dir + "/kiosk.toml", "[render]\nbackend = \"cpu\"\nrefine_frames = 2\nmin_scale = 1.0\nmax_step_factor = 1.0\n");
@@ -378,8 +378,9 @@ TEST(StudyTrust, AKeyPressedDuringASlowFrameKeepsItsTime) {
     EXPECT_LE(answers[i], pressed[i].second + 0.06) << "key " << i << " stamped " << answers[i] - pressed[i].second
                                                     << " s after it was pressed (frames took " << render_ms << " ms)";
   }
-  // The test only shows something when the frames were slower than its tolerance.
-  EXPECT_GT(render_ms, 200) << "frames too fast on this machine for the test to mean anything";
+  // The test only shows something when a frame lasts well beyond its tolerance (60 ms): a stamp taken at the
+  // end of a frame would then miss it for most key presses.
+  EXPECT_GT(render_ms, 120) << "frames too fast on this machine for the test to mean anything";
 }
 
 }  // namespace
