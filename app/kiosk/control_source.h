@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "controls.h"
 #include "hud.h"
 #include "input_pump.h"
 #include "input/control_event.h"
@@ -38,6 +39,12 @@ class ControlSource {
   // Whether it has played everything it will (scripts); live sources are always finished.
   virtual bool finished() const { return true; }
   virtual void hud_devices(std::vector<HudDevice>& out) const { (void)out; }
+  // The help overlay: what each connected device's bound inputs do (controls: for the units), and the names
+  // of bound devices that are not connected.
+  virtual void help_devices(const ControlRegistry& controls, std::vector<HudDeviceHelp>& connected,
+                            std::vector<std::string>& absent) const {
+    (void)controls, (void)connected, (void)absent;
+  }
   // Appends one object per device (name, driver, path, state, counters) to the state dump's "devices" array.
   virtual void dump_devices(nlohmann::json& out) const { (void)out; }
 };

@@ -50,6 +50,8 @@ std::vector<ControlSpec> builtin_controls() {
       {"study.no", K::Trigger, 0, 0, 0, "", "reader study: no", false, false},
       {"study.next", K::Trigger, 0, 0, 0, "", "reader study: next case", false, false},
       {"hud.toggle", K::Trigger, 0, 0, 0, "", "show or hide the HUD (kiosk-local)", false, false},
+      {"help.toggle", K::Trigger, 0, 0, 0, "", "show or hide the help: keys and what each device's inputs do", false,
+       false},
   };
 }
 

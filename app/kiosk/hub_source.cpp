@@ -2,6 +2,9 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
+#include "binding_help.h"
 #include "control_source.h"
 #include "default_bindings.h"
 #include "input/hub/input_hub.h"
@@ -34,6 +37,25 @@ class HubSource : public ControlSource {
       out.push_back({{"name", d.name}, {"driver", d.driver}, {"path", d.path}, {"state", to_string(d.state)},
                      {"bindings", d.bindings}, {"message", d.message}, {"replay", d.replay}, {"connects", d.connects},
                      {"reports", d.reports}, {"ignored_reports", d.ignored_reports}, {"events", d.events}});
+  }
+
+  void help_devices(const ControlRegistry& controls, std::vector<HudDeviceHelp>& connected,
+                    std::vector<std::string>& absent) const override {
+    const std::vector<DeviceStatus> status = hub_.device_status();
+    for (const DeviceConfig& d : hub_.bindings().devices) {
+      const DeviceStatus* st = nullptr;
+      for (const DeviceStatus& s : status)
+        if (s.name == d.name && (s.state == DeviceState::Connected || s.state == DeviceState::Ended)) st = &s;
+      if (!st) {
+        if (std::find(absent.begin(), absent.end(), d.name) == absent.end()) absent.push_back(d.name);
+        continue;
+      }
+      HudDeviceHelp h{d.name, st->state == DeviceState::Ended ? "replay ended" : st->replay ? "replay" : "connected", {}};
+      if (!st->layer.empty()) h.state += ", " + st->layer + " mode";
+      for (const BindingHelpRow& r : describe_bindings(d, controls, st->layer))
+        h.rows.push_back({r.input, r.what, r.active});
+      connected.push_back(std::move(h));
+    }
   }
 
   void hud_devices(std::vector<HudDevice>& out) const override {

@@ -44,13 +44,28 @@ const char* fbcc_legend(const std::string& mode) {
   return "natural colours";
 }
 
-// Every key of the kiosk (keyboard_mouse.h), grouped as a newcomer looks for them.
-void help_panel(int w, int h, float margin, ImGuiWindowFlags flags) {
-  ImGui::SetNextWindowBgAlpha(0.96f);
-  ImGui::SetNextWindowPos(ImVec2(float(w) * 0.5f, float(h) * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
-  ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(float(w) - 2 * margin, float(h) - 2 * margin));
-  ImGui::Begin("help", nullptr, flags);
-  static const char* rows[][2] = {
+// Rows of "label  text", the labels in one colour and the texts aligned after the widest label; inactive rows
+// greyed. (Plain text, not ImGui tables: stretch and fit-to-content tables collapse inside an auto-resizing
+// window.)
+void label_rows(const std::vector<HudHelpRow>& rows, const ImVec4& label_colour) {
+  float label_w = 0;
+  for (const HudHelpRow& r : rows) label_w = std::max(label_w, ImGui::CalcTextSize(r.input.c_str()).x);
+  const float x0 = ImGui::GetCursorPosX(), gap = ImGui::GetFontSize() * 0.8f;
+  const ImVec4 grey(0.55f, 0.55f, 0.58f, 1);
+  for (const HudHelpRow& r : rows) {
+    ImGui::TextColored(r.active ? label_colour : grey, "%s", r.input.c_str());
+    ImGui::SameLine(0, 0);
+    ImGui::SetCursorPosX(x0 + label_w + gap);  // window coordinates (SameLine's offset is from the group's left)
+    ImGui::TextColored(r.active ? ImVec4(1, 1, 1, 1) : grey, "%s", r.what.c_str());
+  }
+}
+
+// Every key of the kiosk (keyboard_mouse.h), grouped as a newcomer looks for them, and beside them what each
+// connected device's bound inputs do (its bindings file, in words: binding_help.h).
+// `scale` is the panel's type scale: each layout shrinks it until the panel fits the screen (a 3D mouse alone
+// binds 14 inputs), and lets it grow back to 1 when it fits with room to spare.
+void help_panel(const HudModel& m, int w, int h, float margin, ImGuiWindowFlags flags, float& scale) {
+  static const std::vector<HudHelpRow> keys = {
       {"P / middle click", "focus on what is at the centre / under the pointer (start here)"},
       {"F / V", "focus 5 mm farther / nearer"},
       {"A / Z", "aperture 8 mm wider / narrower (shift: 1 mm): more / less depth blur"},
@@ -61,6 +76,9 @@ void help_panel(int w, int h, float margin, ImGuiWindowFlags flags) {
       {"X / shift+X", "FBCC strength down / up"},
       {"G", "next edge colour"},
       {"S / L", "focus sweep on/off / focus lock on/off"},
+      {"I / K, U / J", "tilt the plane of focus 2 degrees (top / right farther or nearer)"},
+      {"O", "focus along: first point, then the plane through a second"},
+      {"W", "rocking on/off (motion parallax about the focus point)"},
       {"arrows, left drag", "orbit"},
       {"shift+arrows, right drag", "pan"},
       {"PgUp/PgDn, +/-, wheel", "zoom (the focus stays on its point)"},
@@ -72,72 +90,50 @@ void help_panel(int w, int h, float margin, ImGuiWindowFlags flags) {
       {"F1 / ?", "this help"},
       {"Esc", "quit"},
   };
-  ImGui::Text("Keys");
+  ImGui::SetNextWindowBgAlpha(0.96f);
+  ImGui::SetNextWindowPos(ImVec2(float(w) * 0.5f, float(h) * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  ImGui::Begin("help", nullptr, flags);
+  ImGui::SetWindowFontScale(scale);
+  // The content's extent, measured from the groups (the window itself never grows past the screen).
+  ImVec2 extent(0, 0);
+  auto measure = [&] {
+    const ImVec2 r = ImGui::GetItemRectMax();
+    extent = ImVec2(std::max(extent.x, r.x), std::max(extent.y, r.y));
+  };
+  ImGui::BeginGroup();
+  ImGui::TextUnformatted("Keys");
   ImGui::Separator();
-  if (ImGui::BeginTable("keys", 2)) {
-    for (const auto& r : rows) {
-      ImGui::TableNextRow();
-      ImGui::TableNextColumn();
-      ImGui::TextColored(ImVec4(1, 0.9f, 0.3f, 1), "%s", r[0]);
-      ImGui::TableNextColumn();
-      ImGui::TextUnformatted(r[1]);
-    }
-    ImGui::EndTable();
+  label_rows(keys, ImVec4(1, 0.9f, 0.3f, 1));
+  ImGui::EndGroup();
+  measure();
+  // Devices to the right of the keys: one tall column would not fit a 1280x800 screen at kiosk type size.
+  ImGui::SameLine(0, ImGui::GetFontSize() * 1.5f);
+  ImGui::BeginGroup();
+  for (const HudDeviceHelp& d : m.device_help) {
+    ImGui::Text("%s (%s)", d.device.c_str(), d.state.c_str());
+    ImGui::Separator();
+    label_rows(d.rows, ImVec4(0.5f, 0.85f, 1, 1));
+    ImGui::Spacing();
   }
-  ImGui::Separator();
-  ImGui::TextUnformatted("Knobs, 3D mice and foot switches: as bound in the bindings file (scene.bindings).");
+  if (m.device_help.empty()) ImGui::TextUnformatted("No knob, 3D mouse or foot switch is connected.");
+  if (!m.devices_absent.empty()) {
+    std::string absent;
+    for (const std::string& n : m.devices_absent) absent += "\n  " + n;
+    ImGui::Text("Also bound, not connected:%s", absent.c_str());
+  }
+  ImGui::EndGroup();
+  measure();
+  const ImVec2 pad = ImGui::GetStyle().WindowPadding, pos = ImGui::GetWindowPos();
+  const ImVec2 size(extent.x - pos.x + pad.x, extent.y - pos.y + pad.y);
+  if (size.x > 0 && size.y > 0) {
+    const float fit = std::min((float(w) - 2 * margin) / size.x, (float(h) - 2 * margin) / size.y);
+    scale = std::clamp(scale * fit, 0.35f, 1.f);
+  }
   ImGui::End();
 }
 
-}  // namespace
-
-Hud::Hud(double font_px, const std::string& font_file) : font_px_(font_px) {
-  IMGUI_CHECKVERSION();
-  ImGui::CreateContext();
-  ImGuiIO& io = ImGui::GetIO();
-  io.IniFilename = nullptr;  // a kiosk keeps no UI layout file
-  std::string font = font_file;
-  if (font.empty())
-    for (const char* f : kFallbackFonts)
-      if (readable(f)) {
-        font = f;
-        break;
-      }
-  if (!font.empty() && readable(font)) {
-    io.Fonts->AddFontFromFileTTF(font.c_str(), float(font_px));
-  } else {
-    ImFontConfig cfg;
-    cfg.SizePixels = float(font_px);  // the built-in bitmap font, scaled
-    io.Fonts->AddFontDefault(&cfg);
-  }
-  ImGui::StyleColorsDark();
-  ImGuiStyle& st = ImGui::GetStyle();
-  st.WindowRounding = 6.f;
-  st.WindowPadding = ImVec2(float(font_px) * 0.5f, float(font_px) * 0.4f);
-  ImGui_ImplOpenGL3_Init("#version 300 es");
-}
-
-Hud::~Hud() {
-  ImGui_ImplOpenGL3_Shutdown();
-  ImGui::DestroyContext();
-}
-
-void Hud::draw(const HudModel& m, int w, int h, double dt_s) {
-  ImGuiIO& io = ImGui::GetIO();
-  io.DisplaySize = ImVec2(float(w), float(h));
-  io.DeltaTime = float(std::max(dt_s, 1e-4));
-  // Large type, but never so large that the panels cannot fit a small window.
-  io.FontGlobalScale = float(std::min(1.0, std::min(h / 22.0, w / 30.0) / font_px_));
-  ImGui_ImplOpenGL3_NewFrame();
-  // Auto-sized ImGui windows take the size measured in the frame before: lay every frame out twice, so a
-  // panel fits its text now (a still view keeps the last frame on screen: "converged 32, idl" was clipped)
-  // and even a one-frame screenshot shows the HUD.
-  for (int pass = 0; pass < 2; ++pass) {
-  ImGui::NewFrame();
-  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
-                                 ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
-                                 ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoInputs;
-  const float margin = float(font_px_) * 0.5f;
+// The lens panel (top left), the frame panel (top right), the patient line and the message (bottom).
+void hud_panels(const HudModel& m, int w, int h, float margin, ImGuiWindowFlags flags) {
   ImGui::SetNextWindowBgAlpha(0.6f);
   ImGui::SetNextWindowPos(ImVec2(margin, margin));
   ImGui::Begin("lens", nullptr, flags);
@@ -192,8 +188,61 @@ void Hud::draw(const HudModel& m, int w, int h, double dt_s) {
     ImGui::Text("%s", m.message.c_str());
     ImGui::End();
   }
-  if (m.help) help_panel(w, h, margin, flags);
-  if (pass == 0) ImGui::EndFrame();
+}
+
+}  // namespace
+
+Hud::Hud(double font_px, const std::string& font_file) : font_px_(font_px) {
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;  // a kiosk keeps no UI layout file
+  std::string font = font_file;
+  if (font.empty())
+    for (const char* f : kFallbackFonts)
+      if (readable(f)) {
+        font = f;
+        break;
+      }
+  if (!font.empty() && readable(font)) {
+    io.Fonts->AddFontFromFileTTF(font.c_str(), float(font_px));
+  } else {
+    ImFontConfig cfg;
+    cfg.SizePixels = float(font_px);  // the built-in bitmap font, scaled
+    io.Fonts->AddFontDefault(&cfg);
+  }
+  ImGui::StyleColorsDark();
+  ImGuiStyle& st = ImGui::GetStyle();
+  st.WindowRounding = 6.f;
+  st.WindowPadding = ImVec2(float(font_px) * 0.5f, float(font_px) * 0.4f);
+  ImGui_ImplOpenGL3_Init("#version 300 es");
+}
+
+Hud::~Hud() {
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui::DestroyContext();
+}
+
+void Hud::draw(const HudModel& m, int w, int h, double dt_s) {
+  ImGuiIO& io = ImGui::GetIO();
+  io.DisplaySize = ImVec2(float(w), float(h));
+  io.DeltaTime = float(std::max(dt_s, 1e-4));
+  // Large type, but never so large that the panels cannot fit a small window.
+  io.FontGlobalScale = float(std::min(1.0, std::min(h / 22.0, w / 30.0) / font_px_));
+  ImGui_ImplOpenGL3_NewFrame();
+  // Auto-sized ImGui windows take the size measured in the frame before: lay every frame out twice, so a
+  // panel fits its text now (a still view keeps the last frame on screen: "converged 32, idl" was clipped)
+  // and even a one-frame screenshot shows the HUD.
+  // The help panel takes a few more layouts to find its type scale (help_panel).
+  for (int pass = 0, passes = m.help ? 5 : 2; pass < passes; ++pass) {
+  ImGui::NewFrame();
+  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                                 ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
+                                 ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoInputs;
+  const float margin = float(font_px_) * 0.5f;
+  if (m.panels) hud_panels(m, w, h, margin, flags);
+  if (m.help) help_panel(m, w, h, margin, flags, help_scale_);
+  if (pass + 1 < passes) ImGui::EndFrame();
   }
   first_ = false;
   ImGui::Render();

@@ -20,6 +20,16 @@ struct HudDevice {
   std::string name, state;
 };
 
+// The help overlay's part for one device: what each of its bound inputs does (binding_help.h).
+struct HudHelpRow {
+  std::string input, what;
+  bool active = true;  // false: bound in another layer of the device (greyed)
+};
+struct HudDeviceHelp {
+  std::string device, state;
+  std::vector<HudHelpRow> rows;
+};
+
 struct HudModel {
   double focus_mm = 0, aperture_mm = 0, half_range_mm = 0;
   double tilt_x_deg = 0, tilt_y_deg = 0;  // tilted plane of focus; shown when either is non-zero
@@ -37,7 +47,10 @@ struct HudModel {
   int image_w = 0, image_h = 0;
   std::string message;       // last snapshot or pick result, shown for a few seconds
   std::string patient;       // privacy.show_patient: "name, ID, study date"; empty: nothing shown
-  bool help = false;         // the key help overlay (F1 or ?)
+  bool help = false;         // the help overlay (F1 or ?, or a device's help.toggle)
+  bool panels = true;        // the HUD's panels (false: H hid them, only the help overlay is drawn)
+  std::vector<HudDeviceHelp> device_help;   // help overlay: each connected device's bound controls
+  std::vector<std::string> devices_absent;  // help overlay: bound devices that are not connected
   int n_max = 0;             // the lens's largest blur level (TFBB n), for the legend
 };
 
@@ -53,6 +66,7 @@ class Hud {
  private:
   double font_px_;
   bool first_ = true;
+  float help_scale_ = 1.f;  // the help panel's type scale that fits the screen (hud.cpp: help_panel)
 };
 
 }  // namespace fdvr

@@ -55,7 +55,7 @@ std::vector<ControlEvent> KeyboardMouse::translate(const UiEvent& e) {
             case keys::F12: case keys::Enter: trig("snapshot"); break;
             case keys::Backspace: trig("reset"); break;
             case 'H': trig("hud.toggle"); break;
-            case keys::F1: case keys::Slash: help_toggled_ = true; break;  // kiosk-local, no control
+            case keys::F1: case keys::Slash: trig("help.toggle"); break;
             case keys::Escape: quit_ = true; break;
             default: break;
           }

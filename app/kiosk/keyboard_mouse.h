@@ -29,14 +29,12 @@ class KeyboardMouse {
   bool pick_at_pointer() const { return pick_at_pointer_; }
   void clear_pick() { pick_at_pointer_ = false; }
   void set_pan_scale(double mm_per_pixel) { pan_per_px_ = mm_per_pixel; }
-  // F1 or ? was pressed since the last call (the kiosk's help overlay).
-  bool take_help_toggle() { return std::exchange(help_toggled_, false); }
 
  private:
   double pan_per_px_;
   bool dragging_[2] = {false, false};
   double last_x_ = 0, last_y_ = 0, pick_x_ = 0, pick_y_ = 0;
-  bool pick_at_pointer_ = false, quit_ = false, pointer_seen_ = false, help_toggled_ = false;
+  bool pick_at_pointer_ = false, quit_ = false, pointer_seen_ = false;
 };
 
 }  // namespace fdvr

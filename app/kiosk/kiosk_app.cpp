@@ -114,6 +114,7 @@ class Kiosk {
   }
   void recomposite();
   HudModel hud_model() const;
+  bool hud_shown() const { return hud_visible_ || help_visible_; }  // the help overlay also with the HUD hidden
   void dump_state() const;
   int refine_frames() const { return std::max(cfg_.refine_frames, view_.view().base().quality.frames); }
 
@@ -141,7 +142,7 @@ class Kiosk {
   // Per-frame state.
   RenderParams params_;
   bool hud_visible_ = true, pick_pending_ = false;
-  bool help_visible_ = false;  // F1 / ?: the key help overlay (shown with the HUD)
+  bool help_visible_ = false;  // help.toggle (F1, ?): keys and device controls, also over a hidden HUD
   int snapshots_pending_ = 0, snapshot_count_ = 0;
   long frames_ = 0;
   QualityLevel level_;
@@ -259,6 +260,10 @@ void Kiosk::act(const std::string& a, const ControlEvent& e) {
     view_.next_preset();
   } else if (a == "hud.toggle") {
     hud_visible_ = !hud_visible_;
+  } else if (a == "help.toggle") {
+    // Also with the HUD hidden (a foot switch or knob box without a keyboard can open it); not for a study's
+    // reader, whose screen shows only the case and its own key line.
+    if (!mode_ || mode_->hud_allowed()) help_visible_ = !help_visible_;
   } else if (a.rfind("study.", 0) == 0) {
     // Study mode hook: the study library (app/study) takes these answers when --study is given.
     spdlog::info("study event {} from {}{}", a, e.source, opt_.study_path.empty() ? " (no --study: ignored)" : "");
@@ -359,8 +364,8 @@ void Kiosk::render_frame(std::int64_t now) {
   }
   if (view_.converged() || view_.sweeping()) write_pending_snapshots();
   HudModel m;
-  if (hud_visible_) m = hud_model(), m.refine_frames = refine;
-  present_->compose({ir.x, ir.y, ir.w, ir.h}, hud_visible_ ? &m : nullptr,
+  if (hud_shown()) m = hud_model(), m.refine_frames = refine;
+  present_->compose({ir.x, ir.y, ir.w, ir.h}, hud_shown() ? &m : nullptr,
                     last_frame_ns_ ? double(now - last_frame_ns_) * 1e-9 : 1.0 / 60, [&] {
                       if (mode_) mode_->draw(dw, dh, now_ns());  // on display from now (after the render)
                     });
@@ -370,7 +375,7 @@ void Kiosk::render_frame(std::int64_t now) {
 // The last image again with the overlays as they are now (HUD, message, the mode's screen): no render.
 void Kiosk::recomposite() {
   const KioskMode::ImageRegion ir = image_region();
-  const bool hud = hud_visible_ && (!mode_ || mode_->shows_image());
+  const bool hud = hud_shown() && (!mode_ || mode_->shows_image());
   HudModel m;
   if (hud) m = hud_model(), m.refine_frames = refine_frames();
   present_->compose({ir.x, ir.y, ir.w, ir.h}, hud ? &m : nullptr, 1.0 / 60, [&] {
@@ -430,8 +435,8 @@ void Kiosk::rock_step(std::int64_t now) {
   std::int64_t shown_at = 0;
   auto compose = [&] {
     HudModel m;
-    if (hud_visible_) m = hud_model(), m.refine_frames = refine_frames();
-    present_->compose({ir.x, ir.y, ir.w, ir.h}, hud_visible_ ? &m : nullptr,
+    if (hud_shown()) m = hud_model(), m.refine_frames = refine_frames();
+    present_->compose({ir.x, ir.y, ir.w, ir.h}, hud_shown() ? &m : nullptr,
                       last_frame_ns_ ? double(now - last_frame_ns_) * 1e-9 : 1.0 / 60, [&] {
                         if (mode_) mode_->draw(present_->width(), present_->height(), now_ns());
                       });
@@ -448,7 +453,7 @@ void Kiosk::rock_step(std::int64_t now) {
   host.read_image = [&](Image& out) { renderer_->renderer().read_image(out); };
   host.progress = [&](int ready, int poses) {
     if (ready == poses) spdlog::info("rocking: {} poses converged, {:.1f} MB", poses, double(rock_.cache().bytes()) / 1e6);
-    if (hud_visible_) compose();  // the still view stays on screen; the HUD tells how far the poses are
+    if (hud_shown()) compose();  // the still view stays on screen; the HUD tells how far the poses are
   };
   host.wait = [&](double s) { present_->display().wait_events(std::max(1e-3, std::min(s, cfg_.wait_timeout_ms * 1e-3))); };
   host.show = [&](const std::uint8_t* rgba, int sw, int sh) {
@@ -496,6 +501,9 @@ HudModel Kiosk::hud_model() const {
   m.aperture_mm = c.value("aperture");
   m.half_range_mm = c.value("focus_half_range");
   m.help = help_visible_;
+  m.panels = hud_visible_;
+  if (help_visible_)
+    for (const auto& s : sources_) s->help_devices(c, m.device_help, m.devices_absent);
   m.n_max = view_.view().base().lens.n_max;
   m.tilt_x_deg = c.value("focus.tilt_x");
   m.tilt_y_deg = c.value("focus.tilt_y");
@@ -564,6 +572,19 @@ void Kiosk::dump_state() const {
   // found, how often it was (re)connected and what it delivered.
   j["devices"] = nlohmann::json::array();
   for (const auto& source : sources_) source->dump_devices(j["devices"]);
+  // The help overlay as it reads (whether shown or not): what each connected device's inputs do.
+  {
+    std::vector<HudDeviceHelp> connected;
+    std::vector<std::string> absent;
+    for (const auto& source : sources_) source->help_devices(c, connected, absent);
+    nlohmann::json help = {{"visible", help_visible_}, {"devices", nlohmann::json::array()}, {"absent", absent}};
+    for (const HudDeviceHelp& d : connected) {
+      nlohmann::json rows = nlohmann::json::array();
+      for (const HudHelpRow& r : d.rows) rows.push_back({{"input", r.input}, {"what", r.what}, {"active", r.active}});
+      help["devices"].push_back({{"name", d.device}, {"state", d.state}, {"rows", rows}});
+    }
+    j["help"] = help;
+  }
   auto stats = [](const SampleWindow& w) {
     const std::vector<double> v = w.values();
     return nlohmann::json{{"count", w.total()}, {"mean", mean_of(v)}, {"p50", percentile(v, 0.5)}, {"p99", percentile(v, 0.99)}};
@@ -695,7 +716,6 @@ int Kiosk::run() {
       std::vector<SourcedEvent> events;
       source->poll(now, (view_.converged() || image_hidden) && (!mode_ || mode_->settled(now)), events);
       for (const SourcedEvent& e : events) handle(e.event, e.from_user);
-      if (source.get() == keyboard_ && keyboard_->keys().take_help_toggle()) help_visible_ = !help_visible_;
       if (source.get() == keyboard_ && keyboard_->keys().quit_requested()) {
         quit = true;
         break;

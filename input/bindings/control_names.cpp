@@ -12,7 +12,8 @@ const std::vector<std::string>& known_control_names() {
       "focus.sweep",    "focus.lock",   "preset.next",      "snapshot",        "reset",
       "study.yes",      "study.no",     "study.next",       "focus.tilt_x",    "focus.tilt_y",
       "focus.along",    "camera.rock",  "camera.rock_amplitude", "camera.rock_period", "camera.rock_axis",
-      "browser.move",   "browser.open", "browser.back",     "browser.query",
+      "browser.move",   "browser.open", "browser.back",     "browser.query",   "hud.toggle",
+      "help.toggle",
   };
   return names;
 }

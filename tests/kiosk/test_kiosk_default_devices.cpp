@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <toml++/toml.h>
 
 #include "child_process.h"
 
@@ -18,16 +19,17 @@ using namespace fdvr::testing;
 
 struct KioskRun {
   int rc = 0;
-  nlohmann::json controls;
+  nlohmann::json controls, dump;
   std::string log;
 };
 
-KioskRun replay(const std::string& tag, const std::vector<std::string>& captures, const std::vector<std::string>& extra = {}) {
+KioskRun replay(const std::string& tag, const std::vector<std::string>& captures, const std::vector<std::string>& extra = {},
+                const std::string& script_head = "") {
   const std::string dir = temp_dir("default_devices_" + tag);
   const std::string fixtures = std::string(FOCUSDVR_SOURCE_DIR) + "/tests/input/fixtures/";
   // The longest capture (powermate.evemu) lasts 4.1 s: a script event at 4.6 s keeps the headless kiosk running
   // until every capture has played.
-  std::ofstream(dir + "/wait.script") << "4600 camera.zoom add 0\n";
+  std::ofstream(dir + "/wait.script") << script_head << "4600 camera.zoom add 0\n";
   std::vector<std::string> a = {FOCUSDVR_KIOSK_BIN, "--display", "headless", "--size", "64x48", "--backend", "cpu",
                                 "--set", "volume.phantom_size=32", "--set", "lens.aperture_mm=0", "--snapshot-dir", dir, "--script", dir + "/wait.script",
                                 "--dump-state", dir + "/dump.json"};
@@ -37,7 +39,7 @@ KioskRun replay(const std::string& tag, const std::vector<std::string>& captures
   KioskRun r;
   r.rc = wait_for(k, 240);
   r.log = read_file(dir + "/log.txt");
-  if (r.rc == 0) r.controls = nlohmann::json::parse(read_file(dir + "/dump.json"))["controls"];
+  if (r.rc == 0) r.dump = nlohmann::json::parse(read_file(dir + "/dump.json")), r.controls = r.dump["controls"];
   return r;
 }
 
@@ -103,6 +105,52 @@ TEST(KioskDefaultDevices, ADeviceNobodyBoundIsListedNotRefused) {
   EXPECT_NE(r.log.find("shuttle connected (" + src + "/config/bindings/shuttle.toml)"), std::string::npos) << r.log;
   EXPECT_EQ(r.controls["camera.yaw"].get<double>(), kStartYaw);  // the unbound 3D mouse moved nothing
   EXPECT_NEAR(r.controls["aperture"].get<double>(), kStartAperture + 1.2, 0.05);
+}
+
+// Point 11 of the newcomer's list: the help overlay (help.toggle, F1) lists what each connected device does, from
+// its bindings file. Checked against the shipped files read here with toml++: one row per binding, in file
+// order, naming the file's input; the amounts and units are the file's.
+TEST(KioskDefaultDevices, TheHelpSaysWhatEachConnectedDevicesInputsDo) {
+  KioskRun r = replay("help", {"powermate.evemu", "spacenavigator.hid"}, {}, "0 help.toggle trigger\n");
+  SKIP_WITHOUT_EGL(r);
+  ASSERT_EQ(r.rc, 0) << r.log;
+  const nlohmann::json& help = r.dump["help"];
+  EXPECT_TRUE(help["visible"].get<bool>());
+  auto device = [&](const std::string& name) {
+    for (const auto& d : help["devices"])
+      if (d["name"] == name) return d;
+    ADD_FAILURE() << name << " is not in the help: " << help.dump(1);
+    return nlohmann::json();
+  };
+  auto binds = [](const std::string& file) {
+    return *toml::parse_file(std::string(FOCUSDVR_SOURCE_DIR) + "/config/bindings/" + file)["device"][0]["bind"].as_array();
+  };
+  const nlohmann::json pm = device("PowerMate"), mouse = device("3D mouse");
+  const toml::array pm_binds = binds("powermate.toml"), mouse_binds = binds("spacemouse.toml");
+  ASSERT_EQ(pm["rows"].size(), pm_binds.size());
+  ASSERT_EQ(mouse["rows"].size(), mouse_binds.size());
+  for (size_t i = 0; i < pm_binds.size(); ++i)
+    EXPECT_EQ(pm["rows"][i]["input"], pm_binds[i].as_table()->at("input").value<std::string>().value()) << i;
+  for (size_t i = 0; i < mouse_binds.size(); ++i)
+    EXPECT_EQ(mouse["rows"][i]["input"], mouse_binds[i].as_table()->at("input").value<std::string>().value()) << i;
+  // The knob's first binding: relative, 0.5 mm per count with acceleration.
+  const double pm_sens = pm_binds[0].as_table()->at("sensitivity").value<double>().value();
+  EXPECT_EQ(pm["rows"][0]["what"], "focus distance, " + std::to_string(pm_sens).substr(0, 3) +
+                                       " mm per step, faster when turned fast");
+  EXPECT_NE(pm["rows"][1]["what"].get<std::string>().find("in the study browser"), std::string::npos);
+  EXPECT_EQ(pm["rows"][3]["what"], "focus lock on / off");
+  // The 3D mouse: a rate binding in degrees per second; layered bindings say their mode, the current one "now".
+  EXPECT_EQ(mouse["rows"][0]["what"], "camera yaw, up to 120 degrees/s at full deflection");
+  EXPECT_NE(mouse["rows"][1]["what"].get<std::string>().find("[view mode]"), std::string::npos);
+  EXPECT_TRUE(mouse["rows"][1]["active"].get<bool>());
+  EXPECT_NE(mouse["rows"][3]["what"].get<std::string>().find("[lens mode]"), std::string::npos);
+  EXPECT_FALSE(mouse["rows"][3]["active"].get<bool>());  // the mouse is in its first layer, "view"
+  EXPECT_EQ(mouse["state"], "replay ended, view mode");  // dumped at exit, after the capture
+  // The shipped devices that are not connected are named.
+  const auto& absent = help["absent"];
+  for (const char* name : {"shuttle", "Surface Dial", "foot switch"})
+    EXPECT_NE(std::find(absent.begin(), absent.end(), name), absent.end()) << name << ": " << absent.dump();
+  EXPECT_EQ(std::find(absent.begin(), absent.end(), "PowerMate"), absent.end());
 }
 
 }  // namespace
