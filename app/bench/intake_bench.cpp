@@ -19,8 +19,13 @@ double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// Builds the default scene's parameters for `v` and renders one full-focus frame: the first frame a reader sees.
-double first_frame(const fdvr::Volume& v, int size) {
+struct FirstFrame {
+  double upload_s = 0, render_s = 0;  // the volume and its tables into the renderer; the first frame's render
+};
+
+// Builds the default scene's parameters for `v`, hands the volume to the renderer and renders one full-focus
+// frame: the first frame a reader sees. The upload is what the "open" ends with; the render follows it.
+FirstFrame first_frame(const fdvr::Volume& v, int size) {
   fdvr::Scene scene = fdvr::default_scene();
   scene.quality.width = scene.quality.height = size;
   const double t0 = now_s();
@@ -29,8 +34,9 @@ double first_frame(const fdvr::Volume& v, int size) {
   auto renderer = fdvr::make_renderer(fdvr::Backend::Cpu);
   renderer->set_volume(v);
   renderer->set_transfer(table);
+  const double t1 = now_s();
   renderer->render(params, false, nullptr);
-  return now_s() - t0;
+  return {t1 - t0, now_s() - t1};
 }
 
 int run(int argc, char** argv) {
@@ -60,9 +66,10 @@ int run(int argc, char** argv) {
       v = fdvr::load_volume(info->folder, o);
     }
     const double load = now_s() - t0;
-    const double frame = first_frame(v, size);
+    const FirstFrame f = first_frame(v, size);
     out[cached ? "from_store_parse" : "from_files"] = {
-        {"load_s", load}, {"first_frame_s", frame}, {"open_to_first_frame_s", load + frame},
+        {"load_s", load}, {"upload_s", f.upload_s}, {"open_s", load + f.upload_s}, {"first_render_s", f.render_s},
+        {"first_frame_s", f.upload_s + f.render_s}, {"open_to_first_frame_s", load + f.upload_s + f.render_s},
         {"dims", {v.dims.x, v.dims.y, v.dims.z}}};
   }
   std::cout << out.dump(2) << "\n";

@@ -14,6 +14,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
+#include <exception>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -136,6 +137,7 @@ class BrowserMode : public KioskMode {
   }
   ~BrowserMode() override {
     if (retrieve_thread_.joinable()) retrieve_thread_.join();
+    if (load_thread_.joinable()) load_thread_.join();
     save_view();
     for (auto& [uid, tex] : textures_) glDeleteTextures(1, &tex);
   }
@@ -208,6 +210,13 @@ class BrowserMode : public KioskMode {
 
   void tick(std::int64_t now, bool) override {
     if (now - last_refresh_ns_ > std::int64_t(opt_.refresh_s * 1e9)) refresh(), last_refresh_ns_ = now;
+    if (loading_ && load_done_ && !scene_change_) {  // loaded: the viewer takes it (take_volume)
+      save_view();  // the series on screen until now, as the reader left it
+      scene_change_ = true;
+      shown_ = false;
+      query_shown_ = false;
+      dirty_ = true;
+    }
     for (auto& [uid, rgba] : thumbs_.take()) {
       pending_pixels_[uid] = std::move(rgba);
       dirty_ = true;
@@ -222,9 +231,20 @@ class BrowserMode : public KioskMode {
   bool take_scene_change() override { return std::exchange(scene_change_, false); }
 
   bool take_volume(Volume& out) override {
-    if (!loading_) return false;
+    if (!loading_ || !load_done_) return false;
     loading_ = false;
-    Volume v = opt_.catalog->load(open_.uid);  // InputError: handled by the kiosk like any bad scene
+    load_thread_.join();
+    if (load_error_) {  // back to the list, which says why; the kiosk logs it and keeps what it showed
+      shown_ = true;
+      try {
+        std::rethrow_exception(std::exchange(load_error_, nullptr));
+      } catch (const std::exception& e) {
+        note(std::string("cannot open the series: ") + e.what(), mono_ns());
+        throw;
+      }
+    }
+    open_ = pending_;
+    Volume v = std::move(loaded_);
     preset_ = preset_for_series(open_);
     scene_ = scene_for_series(open_, v, preset_);
     opt_.catalog->opened(open_);
@@ -252,16 +272,24 @@ class BrowserMode : public KioskMode {
     if (shown_) draw_list(w, h, now);
     else draw_banner(w, h);
     dirty_ = false;
+    last_draw_ns_ = now;
   }
-  bool needs_redraw(std::int64_t) const override { return dirty_ || !pending_pixels_.empty(); }
-  double seconds_until_due(std::int64_t) const override { return shown_ ? std::min(opt_.refresh_s, 0.25) : opt_.refresh_s; }
+  bool needs_redraw(std::int64_t now) const override {
+    return dirty_ || !pending_pixels_.empty() || (loading_ && now - last_draw_ns_ >= 100000000LL);  // the bar
+  }
+  double seconds_until_due(std::int64_t) const override {
+    if (loading_) return 0.1;
+    return shown_ ? std::min(opt_.refresh_s, 0.25) : opt_.refresh_s;
+  }
   bool hud_allowed() const override { return true; }
   bool shows_image() const override { return !shown_; }
+  bool settled(std::int64_t) const override { return !loading_; }  // a script's `converged` waits for the open
 
   void describe(std::function<void(const std::string&, const std::string&)> add) const override {
     add("name", "browser");
     add("shown", shown_ ? "list" : "series");
     add("opened_series", open_.uid);
+    add("loading_series", loading_ ? pending_.uid : "");
     add("opened_description", open_.description);
     add("opened_preset", preset_);
     if (const CatalogSeries* s = model_.selected()) add("selected_series", s->uid);
@@ -311,12 +339,23 @@ class BrowserMode : public KioskMode {
     const CatalogSeries* s = model_.selected();
     if (!s) return note("no series to open", now);
     if (!s->ready) return note("still receiving (" + std::to_string(s->slices) + " slices so far): wait until ready", now);
-    save_view();
-    open_ = *s;
+    if (loading_) return note("still opening the last series: wait for it", now);
+    // The series loads in the background while the list stays on screen with a progress bar; the kiosk swaps
+    // the volume in once it is complete (tick, take_volume). A 500-slice series takes seconds on the CPU.
+    pending_ = *s;
     loading_ = true;
-    scene_change_ = true;
-    shown_ = false;
+    load_done_ = false;
+    load_progress_ = 0;
+    load_started_ns_ = now;
     dirty_ = true;
+    load_thread_ = std::thread([this, uid = s->uid] {
+      try {
+        loaded_ = opt_.catalog->load(uid, [this](double f) { load_progress_ = f; });
+      } catch (...) {
+        load_error_ = std::current_exception();
+      }
+      load_done_ = true;
+    });
   }
 
   void back(std::int64_t now) {
@@ -558,12 +597,33 @@ class BrowserMode : public KioskMode {
         text(dl, l.em * 0.75f, px0, ty, green, "last view and lens kept", pw);
     }
     if (query_shown_) draw_query(dl, l);
+    if (loading_) draw_loading(dl, l, now);
     // Footer: what the controls do here; a message for a few seconds.
     dl->AddRectFilled(ImVec2(0, l.H - l.em * 2.0f), ImVec2(l.W, l.H), IM_COL32(8, 9, 12, 255));
     const std::string help = now < message_until_ns_ ? message_
                                                       : "Turn: move    Press: open    Back: return    Q: PACS";
     text(dl, l.em * 0.75f, l.em, l.H - l.em * 1.45f, now < message_until_ns_ ? accent : dim, help, l.W - 2 * l.em);
     end_frame(w, h);
+  }
+
+  // The series being opened: its name, a bar of the fraction loaded and the seconds so far.
+  void draw_loading(ImDrawList* dl, const Layout& l, std::int64_t now) {
+    const float x0 = l.W * 0.2f, x1 = l.W * 0.8f, y0 = l.H * 0.5f - l.em * 2.2f, y1 = l.H * 0.5f + l.em * 2.2f;
+    dl->AddRectFilled(ImVec2(x0, y0), ImVec2(x1, y1), IM_COL32(24, 28, 38, 250), l.em * 0.3f);
+    dl->AddRect(ImVec2(x0, y0), ImVec2(x1, y1), IM_COL32(120, 170, 255, 255), l.em * 0.3f, 0, 2.f);
+    const std::string what = (pending_.modality.empty() ? "?" : pending_.modality) + "  " +
+                             (pending_.description.empty() ? "(no series description)" : pending_.description);
+    text(dl, l.em * 0.85f, x0 + l.em, y0 + l.em * 0.5f, IM_COL32(240, 240, 242, 255), "Opening " + what,
+         x1 - x0 - 2 * l.em);
+    const double f = std::clamp(double(load_progress_), 0.0, 1.0);
+    const float bx0 = x0 + l.em, bx1 = x1 - l.em, by0 = y0 + l.em * 1.9f, by1 = by0 + l.em * 0.8f;
+    dl->AddRectFilled(ImVec2(bx0, by0), ImVec2(bx1, by1), IM_COL32(45, 48, 58, 255), l.em * 0.2f);
+    dl->AddRectFilled(ImVec2(bx0, by0), ImVec2(bx0 + float(f) * (bx1 - bx0), by1), IM_COL32(110, 215, 140, 255),
+                      l.em * 0.2f);
+    char line[96];
+    std::snprintf(line, sizeof line, "%d%%   %.1f s   %d slices", int(std::lround(f * 100)),
+                  double(now - load_started_ns_) * 1e-9, pending_.slices);
+    text(dl, l.em * 0.65f, bx0, by1 + l.em * 0.35f, IM_COL32(165, 170, 182, 255), line);
   }
 
   void draw_query(ImDrawList* dl, const Layout& l) {
@@ -595,6 +655,14 @@ class BrowserMode : public KioskMode {
   BrowserModel model_;
   bool shown_, query_shown_ = false, dirty_ = true, scene_change_ = false, loading_ = false;
   CatalogSeries open_;
+  // The series being opened in the background (open_selected): its volume or error once load_done_.
+  CatalogSeries pending_;
+  std::thread load_thread_;
+  std::atomic<bool> load_done_{false};
+  std::atomic<double> load_progress_{0};
+  Volume loaded_;
+  std::exception_ptr load_error_;
+  std::int64_t load_started_ns_ = 0, last_draw_ns_ = 0;
   std::string preset_;
   Scene scene_;
   std::map<std::string, double> last_values_;

@@ -776,7 +776,7 @@ int Kiosk::run() {
       rock_step(now);
       if (opt_.max_frames > 0 && frames_ >= opt_.max_frames) break;
     } else if (idle) {
-      if (auto_exit && script_->finished()) {
+      if (auto_exit && script_->finished() && (!mode_ || mode_->settled(now))) {  // e.g. no series still loading
         exited_converged = true;
         break;
       }

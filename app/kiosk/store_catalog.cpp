@@ -46,12 +46,12 @@ class StoreCatalog : public StudyCatalog {
     return out;
   }
 
-  Volume load(const std::string& series_uid) override {
+  Volume load(const std::string& series_uid, const std::function<void(double)>& progress) override {
     LoadOptions o;
     o.series_uid = series_uid;
     o.read_patient_identity = show_patient_;
     std::lock_guard<std::mutex> lock(load_mutex_);
-    return loader_->load_series(series_uid, o);
+    return loader_->load_series(series_uid, o, progress);
   }
 
   void opened(const CatalogSeries& s) override {

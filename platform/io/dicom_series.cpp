@@ -376,10 +376,13 @@ struct ScanResult {
   std::vector<std::pair<std::string, std::string>> unreadable;  // file, why
 };
 
+// The shares of a load's progress: scanning the headers, decoding the slices (resampling is the rest).
+constexpr double kScanShare = 0.25, kDecodeShare = 0.7;
+
 // Scans `files` with GDCM in a child, one file at a time so that a file that kills GDCM is known: it is
 // recorded as unreadable and a new child goes on with the next file.
 ScanResult scan_isolated(const std::string& folder, const std::vector<std::string>& files, double timeout_s,
-                         bool identity) {
+                         bool identity, const std::function<void(double)>& progress) {
   const std::size_t tag_count = kScanTagCount + (identity ? kIdentityTagCount : 0);
   ScanResult r;
   r.tags.resize(files.size());
@@ -441,8 +444,10 @@ ScanResult scan_isolated(const std::string& folder, const std::vector<std::strin
       BytesReader in(payload);
       const auto i = std::size_t(in.get<std::uint64_t>());
       if (i >= files.size()) throw std::runtime_error("DICOM scan: file index out of range");
-      if (kind == kBegin) current = i;
-      else if (kind == kNotDicom) r.not_dicom.push_back(files[i]);
+      if (kind == kBegin) {
+        current = i;
+        if (progress) progress(kScanShare * double(i) / double(files.size()));
+      } else if (kind == kNotDicom) r.not_dicom.push_back(files[i]);
       else if (kind == kUnreadable) r.unreadable.push_back({files[i], in.get_string()});
       else if (kind == kTags) {
         TagValues v(tag_count);
@@ -470,7 +475,8 @@ ScanResult scan_isolated(const std::string& folder, const std::vector<std::strin
 
 // Decodes the chosen slices with GDCM in a child and maps them to volume values.
 void decode_isolated(const std::string& folder, const std::vector<SliceHeader>& slices,
-                     const std::vector<ValueMapping>& mappings, DicomStack& stack, double timeout_s) {
+                     const std::vector<ValueMapping>& mappings, DicomStack& stack, double timeout_s,
+                     const std::function<void(double)>& progress) {
   std::size_t current = 0;
   std::size_t largest = 0;
   for (const SliceHeader& h : slices) largest = std::max(largest, std::size_t(h.cols) * std::size_t(h.rows));
@@ -489,7 +495,10 @@ void decode_isolated(const std::string& folder, const std::vector<SliceHeader>& 
     const auto k = std::size_t(in.get<std::uint64_t>());
     if (k >= slices.size()) throw std::runtime_error("DICOM decode: slice index out of range");
     current = k;
-    if (kind == kPixels) stack.slices[k].values = in.get_array<float>();
+    if (kind == kPixels) {
+      stack.slices[k].values = in.get_array<float>();
+      if (progress) progress(kScanShare + kDecodeShare * double(k + 1) / double(slices.size()));
+    }
   };
   const ChildOutcome outcome = run_isolated(work, on_message, limits);
   if (outcome.finished) return;
@@ -541,7 +550,8 @@ Volume load_dicom_files(const std::string& folder, const std::vector<std::string
     throw InputError(folder + ": no readable DICOM file among its " + std::to_string(all_files.size()) +
                      " file(s) (" + join_names(broken) + ": incomplete file meta header)");
 
-  const ScanResult scanned = scan_isolated(folder, files, options.decoder_timeout_s, options.read_patient_identity);
+  const ScanResult scanned = scan_isolated(folder, files, options.decoder_timeout_s, options.read_patient_identity,
+                                           options.progress);
   for (const auto& [f, why] : scanned.unreadable) spdlog::warn("{}: ignoring {}: {}", folder, name_of(f), why);
   std::map<std::string, std::vector<SliceHeader>> series;
   std::vector<std::string> not_dicom = scanned.not_dicom, not_slices;
@@ -652,7 +662,7 @@ Volume load_dicom_files(const std::string& folder, const std::vector<std::string
     s.position = {h.position[0], h.position[1], h.position[2]};
     stack.slices.push_back(std::move(s));
   }
-  decode_isolated(folder, slices, mappings, stack, options.decoder_timeout_s);
+  decode_isolated(folder, slices, mappings, stack, options.decoder_timeout_s, options.progress);
   Volume v = stack_to_volume(stack, options.max_bytes);
   v.units = units;
   v.format = "DICOM";

@@ -15,7 +15,9 @@ bool ends_with(const std::string& s, const std::string& tail) {
 
 }  // namespace
 
-Volume load_volume(const std::string& path, const LoadOptions& options) {
+namespace {
+
+Volume load_by_format(const std::string& path, const LoadOptions& options) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (path.empty()) throw InputError("no volume given (empty path)");
@@ -30,6 +32,15 @@ Volume load_volume(const std::string& path, const LoadOptions& options) {
   if (looks_like_dicom(path)) return load_dicom_file(path, options);
   throw InputError(path + ": unknown volume format (expected a .nii or .nii.gz file, a DICOM file, or a folder of "
                    "DICOM slices)");
+}
+
+}  // namespace
+
+Volume load_volume(const std::string& path, const LoadOptions& options) {
+  if (options.progress) options.progress(0.0);
+  Volume v = load_by_format(path, options);
+  if (options.progress) options.progress(1.0);
+  return v;
 }
 
 }  // namespace fdvr

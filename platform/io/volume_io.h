@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 
 #include "kernels/volume.h"
@@ -27,6 +28,9 @@ struct LoadOptions {
   // DICOM: also read PatientName, PatientID and StudyDate into Volume::patient_identity. Off by default, so
   // that no patient identifier is read, shown or logged unless a deployment asks for it.
   bool read_patient_identity = false;
+  // Called (on the loading thread) with the fraction done, rising from 0 to 1: DICOM per file scanned and per
+  // slice decoded, other formats at start and end. May be empty.
+  std::function<void(double)> progress;
 };
 
 // Loads a .nii / .nii.gz file or a folder of DICOM slices.

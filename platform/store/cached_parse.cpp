@@ -57,7 +57,7 @@ void write_volume_cache(const Volume& v, const std::string& path) {
   std::filesystem::rename(tmp, path);  // a reader never sees half a cache
 }
 
-Volume read_volume_cache(const std::string& path) {
+Volume read_volume_cache(const std::string& path, const std::function<void(double)>& progress) {
   FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw InputError(path + ": no series cache");
   auto fail = [&](const char* why) {
@@ -96,6 +96,7 @@ Volume read_volume_cache(const std::string& path) {
       float* out = v.voxels.data() + at;
       for (std::size_t i = 0; i < n; ++i) out[i] = float(s[i]);
       at += n;
+      if (progress) progress(double(at) / double(v.voxels.size()));
     }
   } else if (encoding == "float32") {
     if (std::fread(v.voxels.data(), 4, v.voxels.size(), f) != v.voxels.size()) fail("is truncated");

@@ -257,7 +257,7 @@ class SqliteStudyStore final : public StudyStore {
     const bool plain = options.mapping == "auto" && !options.read_patient_identity;
     if (plain && s->state == SeriesState::Ready && cache_is_current(*s, cache)) {
       try {
-        v = read_volume_cache(cache);
+        v = read_volume_cache(cache, progress);
         check_grid_size(v.dims.x, v.dims.y, v.dims.z, options.max_bytes, s->folder);
         v.series_uid = uid;
         v.source = s->folder;
@@ -269,6 +269,7 @@ class SqliteStudyStore final : public StudyStore {
     if (v.voxels.empty()) {
       LoadOptions o = options;
       o.series_uid = uid;
+      if (progress) o.progress = progress;
       v = load_volume(s->folder, o);
     }
     if (progress) progress(1.0);

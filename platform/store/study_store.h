@@ -145,6 +145,6 @@ bool parse_once(StudyStore& store, const SeriesInfo& series);
 // The cache file behind parse_once (root/cache/<SeriesInstanceUID>.vol): written under a temporary name and renamed;
 // read back with the same voxels, grid and units. read_volume_cache throws InputError for a missing or damaged file.
 void write_volume_cache(const Volume& volume, const std::string& path);
-Volume read_volume_cache(const std::string& path);
+Volume read_volume_cache(const std::string& path, const std::function<void(double)>& progress = {});
 
 }  // namespace fdvr::store

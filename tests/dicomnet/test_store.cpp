@@ -5,6 +5,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -227,6 +228,26 @@ TEST(StudyStore, VolumeCacheKeepsVoxelsGridAndUnits) {
     fs::resize_file(f, fs::file_size(f) - 3);
     EXPECT_THAT(test::input_error_message([&] { read_volume_cache(f); }), ::testing::HasSubstr("truncated"));
   }
+}
+
+// The cache of a large series reports its progress while it is read, 0 to 1 in order (the bar of a 500-slice open).
+TEST(StudyStore, VolumeCacheReportsItsProgressWhileItReads) {
+  test::TempDir tmp;
+  Volume v;
+  v.dims = {256, 256, 100};  // 6.5 Mi voxels: several read chunks
+  v.voxels.resize(v.voxel_count());
+  for (std::size_t i = 0; i < v.voxels.size(); ++i) v.voxels[i] = float(int(i % 4000) - 1024);
+  v.units = "HU";
+  const std::string f = tmp.file("big.vol");
+  write_volume_cache(v, f);
+  std::vector<double> seen;
+  const Volume r = read_volume_cache(f, [&](double x) { seen.push_back(x); });
+  EXPECT_TRUE(r.voxels == v.voxels);
+  ASSERT_GE(seen.size(), 3u);
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+  EXPECT_GT(seen.front(), 0.0);
+  EXPECT_LT(seen.front(), 1.0);
+  EXPECT_EQ(seen.back(), 1.0);
 }
 
 }  // namespace

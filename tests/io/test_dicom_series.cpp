@@ -40,6 +40,24 @@ bool slice_value(const test::TestSlice& s, Vec3 p, float& out) {
   return true;
 }
 
+// The progress a load reports (the kiosk's bar while a series opens): from 0 to 1, never backwards, and a step for
+// every file scanned and every slice decoded, so the bar moves while a long series loads.
+TEST(DicomSeries, ProgressRisesFromZeroToOneWithAStepPerFileAndSlice) {
+  SKIP_WITHOUT_SERIES();
+  std::vector<double> seen;
+  LoadOptions o;
+  o.progress = [&](double f) { seen.push_back(f); };
+  const Volume v = load_volume(test::dicom_series_dir(), o);
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.front(), 0.0);
+  EXPECT_EQ(seen.back(), 1.0);
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+  std::vector<double> distinct = seen;
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  EXPECT_GE(distinct.size(), std::size_t(28 + 28));  // 28 files scanned, 28 slices decoded
+  EXPECT_TRUE(v.voxels == series_volume().voxels) << "asking for progress changed the volume";
+}
+
 TEST(DicomSeries, HounsfieldUnitsAirAndBone) {
   SKIP_WITHOUT_SERIES();
   const Volume& v = series_volume();
