@@ -43,6 +43,42 @@ std::string case_scene_text(const study::Case& c, const std::string& study_path,
   return c.scene_toml;
 }
 
+// A case's scene as the kiosk shows it (relative volume paths of inline scenes resolve against the study file).
+Scene parse_case_scene(const study::Case& c, const std::string& study_path, const std::vector<std::string>& overrides) {
+  std::string origin;
+  const std::string text = case_scene_text(c, study_path, &origin);
+  if (c.scene_file.empty()) origin = study_path;
+  return parse_scene_text(apply_overrides(text, overrides), origin);
+}
+
+// Before a reader starts: every case's scene parses and names a volume that is there. A study whose scans
+// are missing (the real-CT demo on a checkout without ../shared/data) is refused at once, naming the files,
+// rather than stopping the reader's session at the first such case.
+void check_case_volumes(const study::Study& study, const std::string& study_path,
+                        const std::vector<std::string>& overrides) {
+  std::vector<std::string> missing;  // "written" (resolved) once each
+  int cases = 0;
+  for (const study::Case& c : study.cases) {
+    const Scene s = parse_case_scene(c, study_path, overrides);
+    const std::string& src = s.volume.source;
+    std::error_code ec;
+    if (src.rfind("phantom:", 0) == 0 || std::filesystem::exists(src, ec)) continue;
+    ++cases;
+    std::string where = std::filesystem::absolute(src, ec).lexically_normal().string();
+    if (where.empty()) where = src;
+    const std::string item = "\"" + (s.volume.source_written.empty() ? src : s.volume.source_written) + "\" (at " +
+                             where + ")";
+    if (std::find(missing.begin(), missing.end(), item) == missing.end()) missing.push_back(item);
+  }
+  if (missing.empty()) return;
+  std::string list;
+  for (const std::string& m : missing) list += (list.empty() ? "" : ", ") + m;
+  throw InputError(study_path + ": " + std::to_string(cases) + " of " + std::to_string(study.cases.size()) +
+                   " cases need a volume that does not exist: " + list +
+                   ". The session does not start (it would stop at the first such case); volume paths in a "
+                   "study are relative to the study file");
+}
+
 constexpr const char* kOwnControls[] = {"study.show", "study.pointer_u", "study.pointer_v", "study.click",
                                         "study.screen_x", "study.screen_y", "study.tap",
                                         "study.author.select", "study.author.mark", "study.author.clear",
@@ -65,6 +101,7 @@ StudyMode::StudyMode(StudyModeOptions o) : opt_(std::move(o)) {
     if (!study_.cases.empty()) author_select(0);
   } else {
     if (study_.cases.empty()) throw InputError(opt_.study_path + ": the study has no cases");
+    check_case_volumes(study_, opt_.study_path, opt_.scene_overrides);
     db_ = std::make_unique<study::StudyDb>(study::default_database_path(opt_.study_path));
     if (!opt_.reader_id.empty()) open_session(0);
     else if (!opt_.keyboard) throw InputError("--study without a keyboard (headless) needs --reader ID");
@@ -118,16 +155,9 @@ const study::Case* StudyMode::shown_case() const {
 
 Scene StudyMode::scene() const {
   const study::Case* c = shown_case();
-  std::string origin, text;
-  if (c) {
-    text = case_scene_text(*c, opt_.study_path, &origin);
-  } else {
-    text = author_scene_text_;
-    origin = opt_.fallback_scene_origin.empty() ? "<built-in>" : opt_.fallback_scene_origin;
-  }
-  // Case scenes resolve relative volume paths against the study file.
-  if (c && c->scene_file.empty()) origin = opt_.study_path;
-  Scene s = parse_scene_text(apply_overrides(text, opt_.scene_overrides), origin);
+  Scene s = c ? parse_case_scene(*c, opt_.study_path, opt_.scene_overrides)
+              : parse_scene_text(apply_overrides(author_scene_text_, opt_.scene_overrides),
+                                 opt_.fallback_scene_origin.empty() ? "<built-in>" : opt_.fallback_scene_origin);
   // Without TFBB the materials' blur levels mean nothing, but the kiosk turns TFBB on for any level above 1
   // (the angiography preset ships 1/5/9): a full-focus case must stay full focus.
   if (!s.effects.tfbb)
