@@ -264,9 +264,7 @@ TEST(RealCtStudy, EveryCaseRendersWithoutNan) {
 // Without its scans (here: a copy of the file where the relative paths lead nowhere) the kiosk refuses the
 // study before a session starts, naming the missing files, and writes no database.
 TEST(RealCtStudy, KioskRefusesTheStudyWhenItsScansAreMissing) {
-  const std::string dir = ::testing::TempDir() + "/real-ct-missing";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const std::string dir = testing::temp_dir("real_ct_missing");
   std::filesystem::copy_file(kStudy, dir + "/demo-real-ct.toml");
   if (std::filesystem::exists(dir + "/../../../shared/data/nifti/ct-angio-avm.nii.gz"))
     GTEST_SKIP() << "the temporary folder has the scans beside it";
