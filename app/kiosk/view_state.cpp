@@ -83,6 +83,9 @@ void KioskView::configure(ControlRegistry& c) const {
 
 TransferFunction KioskView::transfer_function(int preset_index) const {
   if (preset_index < 0 || preset_index >= int(presets_.size())) return base_.tf;
+  // The scene's own preset is the scene's TF as written: the preset plus its window/level (tf.level_shift,
+  // width_scale: e.g. the AVM CTA's -60 HU) and [tf.blur] overrides, which a fresh copy of the preset loses.
+  if (presets_[size_t(preset_index)] == base_.tf_preset) return base_.tf;
   Scene s = base_;
   apply_preset(s, presets_[size_t(preset_index)]);
   return s.tf;

@@ -113,6 +113,41 @@ TEST(KioskView, OffersOnlyPresetsTheVolumeCanTake) {
   EXPECT_EQ(c2.find("preset.index")->max, double(preset_names().size()) - 1);
 }
 
+// A scene that starts from a preset and adjusts it (window/level, a material's blur) is shown as written: the
+// kiosk's preset control starts on the scene's preset, and that must not reload the bare preset (it did: the
+// AVM CTA's level_shift = -60 was lost, and thin vessels vanished from the kiosk's image).
+TEST(KioskView, TheScenesOwnPresetKeepsItsWindowAndBlur) {
+  Scene scene = parse_scene_text(
+      "[volume]\nsource = \"phantom:ct-angiography\"\nphantom_size = 16\n[tf]\npreset = \"ct-angiography\"\n"
+      "level_shift = -60\nwidth_scale = 1.5\nwidth_center = 300\n[tf.blur]\nbone = 3\n",
+      "shifted.toml");
+  Volume v = load_scene_volume(scene);
+  KioskView view(scene, v, 32, 24);
+  ControlRegistry c;
+  view.configure(c);
+  ASSERT_GE(c.value("preset.index"), 0) << "the preset control starts on the scene's preset";
+  const Scene shown = view.scene_for(c, 32, 24);
+  EXPECT_EQ(shown.tf.level_shift, -60.f);
+  EXPECT_EQ(shown.tf.width_scale, 1.5f);
+  EXPECT_EQ(shown.tf.width_center, 300.f);
+  ASSERT_EQ(shown.tf.materials.size(), scene.tf.materials.size());
+  for (size_t i = 0; i < scene.tf.materials.size(); ++i) {
+    EXPECT_EQ(shown.tf.materials[i].blur, scene.tf.materials[i].blur) << scene.tf.materials[i].name;
+    ASSERT_EQ(shown.tf.materials[i].opacity.size(), scene.tf.materials[i].opacity.size());
+    for (size_t k = 0; k < scene.tf.materials[i].opacity.size(); ++k)
+      EXPECT_EQ(shown.tf.materials[i].opacity[k].value, scene.tf.materials[i].opacity[k].value);
+  }
+  // The classification the renderer gets is the scene's: the lumen ramp starts 60 HU lower (at 110, not 170).
+  const TransferTable a = build_transfer_table(shown, v), b = build_transfer_table(scene, v);
+  ASSERT_EQ(a.rgb_sigma.size(), b.rgb_sigma.size());
+  EXPECT_EQ(a.v0, b.v0);
+  EXPECT_EQ(a.v1, b.v1);
+  for (size_t i = 0; i < a.rgb_sigma.size(); ++i) {
+    ASSERT_EQ(a.rgb_sigma[i].w, b.rgb_sigma[i].w) << "entry " << i;
+    ASSERT_EQ(a.blur[i], b.blur[i]) << "entry " << i;
+  }
+}
+
 TEST(KioskView, ControlsMoveTheSceneFromItsStart) {
   Scene scene = default_scene();
   scene.volume.phantom_size = 16;
