@@ -272,8 +272,11 @@ TEST(RealCtStudy, KioskRefusesTheStudyWhenItsScansAreMissing) {
   testing::Child k = testing::spawn({FOCUSDVR_KIOSK_BIN, "--display", "headless", "--size", "64x48", "--study",
                                      dir + "/demo-real-ct.toml", "--reader", "r1"},
                                     log);
-  EXPECT_EQ(testing::wait_for(k, 60), 2) << testing::read_file(log);
+  const int rc = testing::wait_for(k, 60);
   const std::string text = testing::read_file(log);
+  if (rc == 1 && text.find("headless display:") != std::string::npos)
+    GTEST_SKIP() << "no headless EGL here (Mesa surfaceless or device platform): " << text;
+  EXPECT_EQ(rc, 2) << text;
   EXPECT_THAT(text, HasSubstr("35 of 35 cases need a volume that does not exist"));
   EXPECT_THAT(text, HasSubstr("ct-angio-avm.nii.gz"));
   EXPECT_THAT(text, HasSubstr("ct-head-pitch.nii.gz"));
