@@ -1,7 +1,8 @@
 // The real-CT demo study (config/studies/demo-real-ct.toml) on the shared scans: the file loads and its scenes
 // match the methods; each abnormal case's mark is where the case's camera puts it on screen and the finding
 // is rendered under it (the kiosk's own pick, checked against the voxels read independently); every case
-// renders without NaN; a copy whose scans cannot be found is refused before a session starts.
+// renders without NaN; a scripted kiosk session scores clicks at the marks as correct; a copy whose scans cannot
+// be found is refused before a session starts.
 // Tests that need the scans skip with a reason when ../shared/data is absent.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -19,6 +20,7 @@
 #include "app/kiosk/study_scene_toml.h"
 #include "app/scene/scene.h"
 #include "app/scene/scene_build.h"
+#include "app/study/study_db.h"
 #include "app/study/study_file.h"
 #include "child_process.h"
 #include "kernels/renderer.h"
@@ -258,6 +260,53 @@ TEST(RealCtStudy, EveryCaseRendersWithoutNan) {
     }
     EXPECT_EQ(finite, 24 * 24) << c.id;
     EXPECT_GT(lit, 24 * 24 / 4) << c.id << ": the case shows almost nothing";  // the finding fills the view
+  }
+}
+
+// End to end in the kiosk: a reader who answers "yes" and clicks the screen mark of an AVM case and of a
+// right-orbit case gets a correct marking for both (the AVM by the picked surface point's distance in mm, the
+// orbit by the screen distance). Two cases of the study file, their scans by absolute path, a small window.
+TEST(RealCtStudy, KioskScoresAClickAtTheMarkAsCorrect) {
+  SKIP_WITHOUT_SCANS();
+  std::ifstream in(kStudy);
+  std::stringstream buf;
+  buf << in.rdbuf();
+  const std::string text = buf.str();
+  const size_t first = text.find("[[case]]");
+  std::string out = text.substr(0, first);
+  out.replace(out.find("name = \"demo-real-ct\""), 21, "name = \"two-real-cases\"");
+  for (const std::string id : {"avm-ff-ncc", "orbit-right-ff-ncc"}) {
+    const size_t at = text.rfind("[[case]]", text.find("id = \"" + id + "\""));
+    const size_t end = text.find("[[case]]", at + 8);
+    out += text.substr(at, end == std::string::npos ? std::string::npos : end - at);
+  }
+  for (size_t p; (p = out.find("../../../shared/data/")) != std::string::npos;) out.replace(p, 21, kShared + "/");
+  const std::string dir = testing::temp_dir("real_ct_clicks");
+  std::ofstream(dir + "/two.toml") << out;
+  std::ofstream(dir + "/k.toml") << "[render]\nrefine_frames = 4\n";
+  const std::string one = "converged study.show trigger\nconverged study.yes trigger\nconverged study.pointer_u set 0.5\n"
+                          "+0 study.pointer_v set 0.5\n+100 study.click trigger\n";
+  std::ofstream(dir + "/s.script") << one << "+300 study.pointer_u add 0\n" << one;
+  const std::string log = dir + "/log.txt";
+  testing::Child k = testing::spawn({FOCUSDVR_KIOSK_BIN, "--config", dir + "/k.toml", "--display", "headless", "--size",
+                                     "320x200", "--study", dir + "/two.toml", "--reader", "r1", "--script",
+                                     dir + "/s.script"},
+                                    log);
+  const int rc = testing::wait_for(k, 300);
+  const std::string text_log = testing::read_file(log);
+  if (rc == 1 && text_log.find("headless display:") != std::string::npos)
+    GTEST_SKIP() << "no headless EGL here (Mesa surfaceless or device platform): " << text_log;
+  ASSERT_EQ(rc, 0) << text_log;
+  study::StudyDb db(study::default_database_path(dir + "/two.toml"));
+  const auto trials = db.trials("two-real-cases");
+  ASSERT_EQ(trials.size(), 2u) << text_log;
+  for (const auto& t : trials) {
+    EXPECT_EQ(t.final_answer, study::Answer::Yes) << t.case_id;
+    ASSERT_TRUE(t.click) << t.case_id;
+    EXPECT_TRUE(t.marking_correct) << t.case_id << ": normalized distance "
+                                   << (t.normalized_distance ? *t.normalized_distance : -1);
+    ASSERT_TRUE(t.normalized_distance) << t.case_id;
+    EXPECT_LT(*t.normalized_distance, 1.0) << t.case_id;
   }
 }
 
