@@ -31,7 +31,7 @@ status=0
 # LeakSanitizer reports from an already unloaded library (no usable stack, so no suppression can name it without
 # hiding real leaks). Those tests run with leak detection off; ASan's memory errors and UBSan stay on for them.
 kiosk_runs='Kiosk(Headless|Window|Present|Replay|Watchdog|DefaultDevices|StillView|Browser|Messages)|StudyKiosk|StudyTrust|'\
-'RockingHeadless|FocusAlongHeadless'
+'RockingHeadless|FocusAlongHeadless|RealCtStudy\.Kiosk'
 # The vmlab label (a QEMU guest) is left out: the guest does not inherit these options, the emulated CPU makes
 # an instrumented kiosk far too slow, and the same code runs under ASan in the suites above.
 # shellcheck disable=SC2086
