@@ -284,8 +284,9 @@ TEST(RealCtStudy, KioskScoresAClickAtTheMarkAsCorrect) {
   const std::string dir = testing::temp_dir("real_ct_clicks");
   std::ofstream(dir + "/two.toml") << out;
   std::ofstream(dir + "/k.toml") << "[render]\nrefine_frames = 4\n";
-  const std::string one = "converged study.show trigger\nconverged study.yes trigger\nconverged study.pointer_u set 0.5\n"
-                          "+0 study.pointer_v set 0.5\n+100 study.click trigger\n";
+  const std::string one =
+      "converged study.show trigger\nconverged study.yes trigger\nconverged study.pointer_u set 0.5\n"
+      "+0 study.pointer_v set 0.5\n+100 study.click trigger\n";
   std::ofstream(dir + "/s.script") << one << "+300 study.pointer_u add 0\n" << one;
   const std::string log = dir + "/log.txt";
   testing::Child k = testing::spawn({FOCUSDVR_KIOSK_BIN, "--config", dir + "/k.toml", "--display", "headless", "--size",
