@@ -16,9 +16,9 @@ list(TRANSFORM shipped_bindings PREPEND ${CMAKE_SOURCE_DIR}/config/bindings/)
 string(REPLACE ";" "," shipped_bindings_arg "${shipped_bindings}")
 set(bindings_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_bindings.cpp)
 add_custom_command(OUTPUT ${bindings_cpp}
-  COMMAND ${CMAKE_COMMAND} -DBINDINGS=${shipped_bindings_arg} -DOUT=${bindings_cpp}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_bindings.cmake
-  DEPENDS ${shipped_bindings} ${CMAKE_CURRENT_SOURCE_DIR}/embed_bindings.cmake
+  COMMAND ${CMAKE_COMMAND} -DFILES=${shipped_bindings_arg} -DFUNCTION=embedded_bindings -DNAMES=file
+          -DFROM=config/bindings -DOUT=${bindings_cpp} -P ${CMAKE_SOURCE_DIR}/cmake/embed_text_files.cmake
+  DEPENDS ${shipped_bindings} ${CMAKE_SOURCE_DIR}/cmake/embed_text_files.cmake
   COMMENT "Embedding the shipped bindings")
 
 add_library(focusdvr_kiosk_core STATIC

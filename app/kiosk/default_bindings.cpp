@@ -4,7 +4,7 @@
 
 namespace fdvr {
 
-const std::vector<std::pair<std::string, std::string>>& embedded_bindings();  // generated: embed_bindings.cmake
+const std::vector<std::pair<std::string, std::string>>& embedded_bindings();  // generated: cmake/embed_text_files.cmake
 
 const std::vector<std::string>& shipped_bindings_names() {
   static const std::vector<std::string> names = [] {

@@ -2,10 +2,12 @@
 # scene to render parameters.
 set(preset_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_presets.cpp)
 file(GLOB preset_files ${CMAKE_SOURCE_DIR}/config/presets/*.toml)
+list(SORT preset_files)
+string(REPLACE ";" "," preset_files_arg "${preset_files}")
 add_custom_command(OUTPUT ${preset_cpp}
-  COMMAND ${CMAKE_COMMAND} -DPRESET_DIR=${CMAKE_SOURCE_DIR}/config/presets -DOUT=${preset_cpp}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_presets.cmake
-  DEPENDS ${preset_files} ${CMAKE_CURRENT_SOURCE_DIR}/embed_presets.cmake
+  COMMAND ${CMAKE_COMMAND} -DFILES=${preset_files_arg} -DFUNCTION=embedded_presets -DNAMES=stem
+          -DFROM=config/presets/*.toml -DOUT=${preset_cpp} -P ${CMAKE_SOURCE_DIR}/cmake/embed_text_files.cmake
+  DEPENDS ${preset_files} ${CMAKE_SOURCE_DIR}/cmake/embed_text_files.cmake
   COMMENT "Embedding TF presets")
 
 add_library(focusdvr_scene STATIC

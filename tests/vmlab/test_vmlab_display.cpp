@@ -7,47 +7,29 @@
 #include <regex>
 
 #include "rgb_image.h"
-#include "vm_lab.h"
+#include "guest_suite.h"
 
 namespace fdvr::vmlab {
 namespace {
 
-class VmLabDisplay : public ::testing::Test {
+class VmLabDisplay : public GuestSuite<VmLabDisplay> {
+ public:
+  static GuestSpec guest() { return {"display", "display.sh", 420, {}}; }
+
  protected:
-  static void SetUpTestSuite() {
-    skip_ = unavailable_reason();
-    if (!skip_.empty()) return;
-    run_ = new RunResult(run_guest("display", "display.sh", 420));
-  }
-  static void TearDownTestSuite() {
-    delete run_;
-    run_ = nullptr;
-  }
-  void SetUp() override {
-    if (!skip_.empty()) GTEST_SKIP() << "vmlab unavailable: " << skip_;
-    ASSERT_EQ(run_->exit_code, 0) << "guest did not power off cleanly; console:\n" << run_->console;
-  }
-  static std::string out(const std::string& name) { return run_->out_dir + "/" + name; }
-  static std::string text(const std::string& name) { return read_text(out(name)); }
-  static nlohmann::json dump(const std::string& name) {
-    const std::string s = text(name);
-    return s.empty() ? nlohmann::json() : nlohmann::json::parse(s, nullptr, false);
-  }
   // The framebuffer on the primary plane, from the DRM debugfs state ("fb=N" under plane-0).
   static std::string primary_fb(const std::string& state) {
     std::smatch m;
     static const std::regex re(R"(plane\[\d+\]: plane-0\s*\n\s*crtc=\S+\s*\n\s*fb=(\d+))");
     return std::regex_search(state, m, re) ? m[1].str() : "";
   }
-  static inline std::string skip_;
-  static inline RunResult* run_ = nullptr;
 };
 
 TEST_F(VmLabDisplay, KioskRunsOnVirtioGpuThroughKms) {
   EXPECT_EQ(text("kiosk.rc"), "0\n") << text("kiosk.log");
   EXPECT_TRUE(exists(out("converged"))) << "the view never converged; kiosk log:\n" << text("kiosk.log");
   const nlohmann::json j = dump("kiosk-state.json");
-  ASSERT_TRUE(j.is_object()) << text("kiosk.log");
+  ASSERT_FALSE(j.empty()) << text("kiosk.log");
   EXPECT_NE(j["display"].get<std::string>().find("kms /dev/dri/card0 Virtual-1 640x400"), std::string::npos)
       << j["display"];
   EXPECT_EQ(j["backend"], "cpu");

@@ -6,40 +6,16 @@
 
 #include <sstream>
 
-#include "vm_lab.h"
+#include "guest_suite.h"
 
 namespace fdvr::vmlab {
 namespace {
 
-class VmLabEvdev : public ::testing::Test {
+class VmLabEvdev : public GuestSuite<VmLabEvdev> {
+ public:
+  static GuestSpec guest() { return {"evdev", "evdev.sh", 480, {}, "320x200"}; }
+
  protected:
-  static void SetUpTestSuite() {
-    skip_ = unavailable_reason();
-    if (!skip_.empty()) return;
-    run_ = new RunResult(run_guest("evdev", "evdev.sh", 480, {}, "320x200"));
-  }
-  static void TearDownTestSuite() {
-    delete run_;
-    run_ = nullptr;
-  }
-  void SetUp() override {
-    if (!skip_.empty()) GTEST_SKIP() << "vmlab unavailable: " << skip_;
-    ASSERT_EQ(run_->exit_code, 0) << "guest did not power off cleanly; console:\n" << run_->console;
-  }
-  static std::string text(const std::string& name) { return read_text(run_->out_dir + "/" + name); }
-  static nlohmann::json dump(const std::string& name) {
-    const std::string s = text(name);
-    return s.empty() ? nlohmann::json::object() : nlohmann::json::parse(s, nullptr, false);
-  }
-  static double control(const nlohmann::json& d, const std::string& name) {
-    return d.contains("controls") ? d["controls"].value(name, -1e9) : -1e9;
-  }
-  static nlohmann::json device(const nlohmann::json& d, const std::string& name) {
-    if (d.contains("devices"))
-      for (const nlohmann::json& e : d["devices"])
-        if (e["name"] == name) return e;
-    return nlohmann::json::object();
-  }
   // vmlab-uinput's line for segment `s`.
   static std::string segment(const std::string& out, int s) {
     std::istringstream in(text(out));
@@ -48,8 +24,6 @@ class VmLabEvdev : public ::testing::Test {
       if (field(line, "segment") == std::to_string(s)) return line;
     return "";
   }
-  static inline std::string skip_;
-  static inline RunResult* run_ = nullptr;
 };
 
 TEST_F(VmLabEvdev, KioskRan) { EXPECT_EQ(text("kiosk.rc"), "0\n") << text("kiosk.log"); }

@@ -6,40 +6,16 @@
 
 #include <cmath>
 
-#include "vm_lab.h"
+#include "guest_suite.h"
 
 namespace fdvr::vmlab {
 namespace {
 
-class VmLabHid : public ::testing::Test {
+class VmLabHid : public GuestSuite<VmLabHid> {
+ public:
+  static GuestSpec guest() { return {"hid", "hid.sh", 480, {}, "320x200"}; }
+
  protected:
-  static void SetUpTestSuite() {
-    skip_ = unavailable_reason();
-    if (!skip_.empty()) return;
-    run_ = new RunResult(run_guest("hid", "hid.sh", 480, {}, "320x200"));
-  }
-  static void TearDownTestSuite() {
-    delete run_;
-    run_ = nullptr;
-  }
-  void SetUp() override {
-    if (!skip_.empty()) GTEST_SKIP() << "vmlab unavailable: " << skip_;
-    ASSERT_EQ(run_->exit_code, 0) << "guest did not power off cleanly; console:\n" << run_->console;
-  }
-  static std::string text(const std::string& name) { return read_text(run_->out_dir + "/" + name); }
-  static nlohmann::json dump(const std::string& name) {
-    const std::string s = text(name);
-    return s.empty() ? nlohmann::json::object() : nlohmann::json::parse(s, nullptr, false);
-  }
-  static double control(const nlohmann::json& d, const std::string& name) {
-    return d.contains("controls") ? d["controls"].value(name, -1e9) : -1e9;
-  }
-  static nlohmann::json device(const nlohmann::json& d, const std::string& name) {
-    if (d.contains("devices"))
-      for (const nlohmann::json& e : d["devices"])
-        if (e["name"] == name) return e;
-    return nlohmann::json::object();
-  }
   // Checks common to every family: the player ran to its end with the device created twice (plugged, unplugged,
   // plugged back), the kiosk's entry for it connected twice more than before, read reports, made events, and is
   // connected at the end (the replug resumed).
@@ -55,8 +31,6 @@ class VmLabHid : public ::testing::Test {
     EXPECT_GT(a.value("events", 0) - b.value("events", 0), 0) << a.dump();
     EXPECT_NE(a.value("path", "").find("/dev/hidraw"), std::string::npos) << a.dump();
   }
-  static inline std::string skip_;
-  static inline RunResult* run_ = nullptr;
 };
 
 TEST_F(VmLabHid, KioskRanWithTheShippedBindings) {

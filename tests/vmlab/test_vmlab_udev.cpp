@@ -7,40 +7,20 @@
 #include <regex>
 #include <sstream>
 
-#include "vm_lab.h"
+#include "guest_suite.h"
 
 namespace fdvr::vmlab {
 namespace {
 
-class VmLabUdev : public ::testing::Test {
+class VmLabUdev : public GuestSuite<VmLabUdev> {
+ public:
+  static GuestSpec guest() { return {"udev", "udev.sh", 480, {}, "320x200"}; }
+
  protected:
-  static void SetUpTestSuite() {
-    skip_ = unavailable_reason();
-    if (!skip_.empty()) return;
-    run_ = new RunResult(run_guest("udev", "udev.sh", 480, {}, "320x200"));
-  }
-  static void TearDownTestSuite() {
-    delete run_;
-    run_ = nullptr;
-  }
   void SetUp() override {
-    if (!skip_.empty()) GTEST_SKIP() << "vmlab unavailable: " << skip_;
-    ASSERT_EQ(run_->exit_code, 0) << "guest did not power off cleanly; console:\n" << run_->console;
+    GuestSuite::SetUp();
+    if (IsSkipped() || HasFatalFailure()) return;
     ASSERT_EQ(text("udevd"), "running\n") << "systemd-udevd did not start (package udev): " << text("udevd.log");
-  }
-  static std::string text(const std::string& name) { return read_text(run_->out_dir + "/" + name); }
-  static nlohmann::json dump(const std::string& name) {
-    const std::string s = text(name);
-    return s.empty() ? nlohmann::json::object() : nlohmann::json::parse(s, nullptr, false);
-  }
-  static double control(const nlohmann::json& d, const std::string& name) {
-    return d.contains("controls") ? d["controls"].value(name, -1e9) : -1e9;
-  }
-  static nlohmann::json device(const nlohmann::json& d, const std::string& name) {
-    if (d.contains("devices"))
-      for (const nlohmann::json& e : d["devices"])
-        if (e["name"] == name) return e;
-    return nlohmann::json::object();
   }
   // "node owner group mode" of the first node matching `prefix` in a perms file.
   static std::string perms(const std::string& file, const std::string& prefix) {
@@ -50,8 +30,6 @@ class VmLabUdev : public ::testing::Test {
       if (line.rfind(prefix, 0) == 0) return line;
     return "";
   }
-  static inline std::string skip_;
-  static inline RunResult* run_ = nullptr;
 };
 
 TEST_F(VmLabUdev, KioskRunsAsTheUnprivilegedServiceUser) {
