@@ -7,6 +7,26 @@
 
 namespace fdvr::study {
 
+std::string trim_question(const std::string& q) {
+  const size_t a = q.find_first_not_of(" \t");
+  if (a == std::string::npos) return "";
+  return q.substr(a, q.find_last_not_of(" \t") - a + 1);
+}
+
+std::string question_problem(const std::string& q) {
+  if (trim_question(q).empty()) return "a question must not be empty";
+  size_t chars = 0;
+  for (const char ch : q) {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    if ((c & 0xC0) != 0x80) ++chars;  // not a UTF-8 continuation byte: a new code point
+    if (c < 0x20 || c == 0x7F) return "a question is one line of text (it has a control character)";
+  }
+  if (chars > kMaxQuestionChars)
+    return "a question of " + std::to_string(chars) + " characters is too long (at most " +
+           std::to_string(kMaxQuestionChars) + ")";
+  return "";
+}
+
 Case make_case(const Study& study, const CaseDraft& d) {
   Case c;
   c.id = d.id.empty() ? next_case_id(study) : d.id;

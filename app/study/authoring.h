@@ -38,4 +38,13 @@ CaseDraft draft_of(const Case& c);
 
 std::string next_case_id(const Study& study);
 
+// A question typed on screen: at most this many characters (Unicode code points). Two lines of the question
+// band at the reader's smallest window hold about this much.
+constexpr size_t kMaxQuestionChars = 160;
+// What is wrong with `q` as a question (empty: nothing): blank, too long, a line break or another control
+// character (the band shows one paragraph; the file may still hold any string).
+std::string question_problem(const std::string& q);
+// `q` without leading and trailing spaces.
+std::string trim_question(const std::string& q);
+
 }  // namespace fdvr::study

@@ -19,6 +19,17 @@ std::string case_block(const Case& c);
 // not found. Throws InputError when `id` is given but the text has no such case and `block` is empty.
 std::string splice_case(const std::string& text, const std::string& id, const std::string& block);
 
+// `value` as a TOML basic string, quotes included: `"`, `\` and control characters escaped (newline as \n,
+// others as \uXXXX), everything else (UTF-8 included) as it is. `value` must be valid UTF-8.
+std::string toml_basic_string(const std::string& value);
+
+// `text` with the string key `key` of case `id` (a key of the `[[case]]` table itself, e.g. "primary") set to
+// `value`: only that value changes, in its line (the key's spelling, spacing and a comment after the value
+// stay); a missing key gets its own line after the case's `id`. The result is parsed and must give back
+// `value`. Throws InputError naming the problem (no such case, a value that is not a string).
+std::string set_case_string(const std::string& text, const std::string& id, const std::string& key,
+                            const std::string& value);
+
 // Validates `text` with the study parser, then writes it atomically (FILE.tmp, rename).
 void save_study_text_atomic(const std::string& text, const std::string& path);
 
