@@ -94,7 +94,7 @@ endforeach()
 # Optional parts, chosen once here: each has a stand-in that refuses its options with the reason.
 if(TARGET focusdvr_study)
   target_sources(focusdvr PRIVATE study_kiosk_mode.cpp study_mode.cpp study_screen.cpp study_layout.cpp study_pick.cpp
-    study_scene_toml.cpp)
+    study_scene_toml.cpp question_editor.cpp)
   target_link_libraries(focusdvr PRIVATE focusdvr_study)
 else()
   target_sources(focusdvr PRIVATE study_kiosk_mode_none.cpp study_pick.cpp)

@@ -104,7 +104,11 @@ Hud::Hud(double font_px, const std::string& font_file) : font_px_(font_px) {
         break;
       }
   if (!font.empty() && readable(font)) {
-    io.Fonts->AddFontFromFileTTF(font.c_str(), float(font_px));
+    // Beyond ImGui's default Latin-1: the letters of most European languages, Greek, typographic punctuation
+    // and the comparison signs, so a study author's questions ("Stenose >= 50 %?" with its own signs) show.
+    static const ImWchar kRanges[] = {0x0020, 0x00FF, 0x0100, 0x017F, 0x0370, 0x03FF, 0x2010, 0x205E,
+                                      0x2190, 0x2199, 0x2200, 0x22FF, 0};
+    io.Fonts->AddFontFromFileTTF(font.c_str(), float(font_px), nullptr, kRanges);
   } else {
     ImFontConfig cfg;
     cfg.SizePixels = float(font_px);  // the built-in bitmap font, scaled

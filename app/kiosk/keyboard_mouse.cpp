@@ -94,7 +94,8 @@ std::vector<ControlEvent> KeyboardMouse::translate(const UiEvent& e) {
     case UiEvent::Scroll:
       if (e.y) out.push_back({"camera.zoom", ControlChange::Relative, 0.1 * e.y, e.time_ns, "mouse"});
       break;
-    case UiEvent::KeyUp: break;
+    case UiEvent::KeyUp:
+    case UiEvent::Text: break;  // typed text is for a mode's text field (the study author's questions)
   }
   return out;
 }

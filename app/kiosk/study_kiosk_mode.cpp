@@ -40,6 +40,9 @@ class StudyKioskMode : public KioskMode {
   }
   bool wants_rocking() const override { return study_.case_rocking(); }
   bool allows_idle_rocking() const override { return false; }
+  void describe(std::function<void(const std::string&, const std::string&)> add) const override {
+    study_.describe(add);
+  }
 
  private:
   static StudyModeOptions options(const StudyLaunch& l) {

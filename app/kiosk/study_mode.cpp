@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -421,13 +422,34 @@ StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
     const study::Case* c = shown_case();
     char line[256];
     std::snprintf(line, sizeof line, "AUTHOR %s  |  %s  |  circle %.0f mm  |  %s%s", study_.name.c_str(),
-                  c ? ("case " + std::to_string(selected_ + 1) + "/" + std::to_string(study_.cases.size()) + ": " + c->id).c_str()
+                  c ? ("case " + std::to_string(selected_ + 1) + "/" + std::to_string(study_.cases.size()) + ": " +
+                       c->id + " (" + c->method_text + ")").c_str()
                     : "new view",
                   circle_mm_, study::to_string(trial_), marking_ ? "  |  MARK MODE" : "");
-    s.banner = line;
+    // The question band shows what the reader will read over this image; the question after "yes" and the
+    // author's state go in the button row (the author has no buttons).
+    s.banner = c ? c->primary_question : "New view: Ctrl+N saves it as a case, then Ctrl+E edits its questions.";
+    s.status = (c ? "After yes: " + c->secondary_question + "\n" : std::string()) + line;
     if (s.footer.empty())
       s.footer = "M mark mode (click: mark, wheel/+-: circle)  Ctrl+N new case  Ctrl+U update  Ctrl+D delete  "
-                 "Tab next case  Ctrl+I still/interactive  Ctrl+K clear mark";
+                 "Ctrl+E edit questions  Tab next case  Ctrl+I still/interactive  Ctrl+K clear mark";
+    if (editor_.is_open()) {
+      StudyScreen::Editor e;
+      e.title = "The questions of case " + editor_.case_id();
+      e.labels = {"Question (asked with the image hidden, then shown over it)", "After \"yes\" (the point to click)"};
+      for (int i = 0; i < 2; ++i)
+        e.labels[size_t(i)] += "   " + std::to_string(utf8_length(editor_.text(i))) + "/" +
+                               std::to_string(study::kMaxQuestionChars);
+      e.texts = {editor_.text(0), editor_.text(1)};
+      e.field = editor_.field();
+      e.cursor = editor_.cursor();
+      e.message = editor_.message;
+      e.hint = "Enter: save to the study file   Esc: cancel   Tab / Up / Down: the other question   "
+               "Left / Right / Home / End, Backspace / Delete: edit";
+      s.editor = e;
+      s.footer = "Editing the questions of case " + editor_.case_id() + ": keys go to the text.";
+      if (now_ns < message_until_ns_) s.footer = message_;
+    }
     if (mark_) {
       auto p = px(mark_->screen);
       s.crosshair = p;
@@ -511,6 +533,9 @@ bool StudyMode::on_ui_event(const UiEvent& u, int w, int h) {
     }
   }
   if (stage_ == Stage::Author) {
+    if (editor_.is_open()) return editor_event(u, w, h);
+    if (u.type == UiEvent::ButtonDown && u.key == 0 && !marking_ && w > 0 && layout(w, h).top.contains(u.x, u.y))
+      return author_edit_questions(), true;  // a click on the question: edit it
     if (u.type == UiEvent::PointerMove && marking_) dirty_ = true;
     auto act = [&](const char* c, ControlChange ch = ControlChange::Trigger, double v = 0) {
       author_action({c, ch, v, u.time_ns, "keyboard"});
@@ -523,6 +548,7 @@ bool StudyMode::on_ui_event(const UiEvent& u, int w, int h) {
         case 'D': return act("study.author.delete");
         case 'I': return act("study.author.trial", ControlChange::Absolute, trial_ == study::TrialType::Still ? 1 : 0);
         case 'K': return act("study.author.clear");
+        case 'E': return author_edit_questions(), true;
         default: break;
       }
     }
@@ -727,6 +753,95 @@ void StudyMode::save_case(const study::Study& next, const std::string& old_id, c
     if (c.id == new_id) block = study::case_block(c);
   const std::string text = read_scene_text(opt_.study_path);
   study::save_study_text_atomic(study::splice_case(text, old_id, block), opt_.study_path);
+}
+
+void StudyMode::author_edit_questions() {
+  dirty_ = true;
+  if (selected_ < 0) return note("no case selected: Ctrl+N saves the view as a case, then Ctrl+E edits its questions", 0);
+  const study::Case& c = study_.cases[size_t(selected_)];
+  marking_ = false;
+  editor_.open(c.id, c.primary_question, c.secondary_question);
+  spdlog::info("study: editing the questions of case {}", c.id);
+}
+
+bool StudyMode::editor_event(const UiEvent& u, int w, int h) {
+  // Everything from the keyboard is the editor's: F is a letter here, not "focus", and Q is no quit.
+  dirty_ = true;
+  switch (u.type) {
+    case UiEvent::Text: editor_.on_text(u.text); return true;
+    case UiEvent::KeyDown:
+    case UiEvent::KeyRepeat:
+      if (u.mods & keys::ModControl) return true;  // no author shortcuts while the questions are open
+      switch (editor_.on_key(u.key, u.mods)) {
+        case QuestionEditor::Outcome::Confirm:
+          if (u.type == UiEvent::KeyDown && save_questions()) editor_.close();
+          break;
+        case QuestionEditor::Outcome::Cancel:
+          editor_.close();
+          note("questions not changed (Esc)", u.time_ns);
+          break;
+        case QuestionEditor::Outcome::Editing: break;
+      }
+      return true;
+    case UiEvent::ButtonDown:  // a click in a field puts the cursor there (at its end)
+      for (int i = 0; i < 2 && u.key == 0; ++i)
+        if (question_field_rect(layout(w, h), i).contains(u.x, u.y)) editor_.set_field(i);
+      return true;
+    case UiEvent::CloseRequest: return false;  // the window may still close (nothing is saved then)
+    default: return true;                      // no orbit, pan or zoom under the editor
+  }
+}
+
+bool StudyMode::save_questions() {
+  study::Case* c = study_.find(editor_.case_id());
+  if (!c) {
+    editor_.message = "case " + editor_.case_id() + " is no longer in the study: nothing saved";
+    return false;
+  }
+  const std::array<std::string, 2> q = {study::trim_question(editor_.text(0)), study::trim_question(editor_.text(1))};
+  for (int i = 0; i < 2; ++i)
+    if (const std::string p = study::question_problem(q[size_t(i)]); !p.empty()) {
+      editor_.set_field(i);
+      editor_.message = std::string(i ? "After \"yes\": " : "Question: ") + p + ". Nothing saved.";
+      spdlog::warn("study: case {}: {}", c->id, editor_.message);
+      return false;
+    }
+  if (q[0] == c->primary_question && q[1] == c->secondary_question) {
+    note("questions unchanged", 0);
+    return true;
+  }
+  try {
+    // In place, as Ctrl+U: only the changed values change, in their lines.
+    std::string text = read_scene_text(opt_.study_path);
+    if (q[0] != c->primary_question) text = study::set_case_string(text, c->id, "primary", q[0]);
+    if (q[1] != c->secondary_question) text = study::set_case_string(text, c->id, "secondary", q[1]);
+    study::save_study_text_atomic(text, opt_.study_path);
+  } catch (const InputError& e) {
+    editor_.message = std::string("Not saved: ") + e.what();
+    spdlog::error("study: case {}: {}", c->id, editor_.message);
+    return false;
+  }
+  c->primary_question = q[0];
+  c->secondary_question = q[1];
+  note("saved the questions of case " + c->id + " to " + opt_.study_path, 0);
+  return true;
+}
+
+void StudyMode::describe(const std::function<void(const std::string&, const std::string&)>& add) const {
+  const StudyScreen s = screen(fb_w_ > 0 ? fb_w_ : 1280, fb_h_ > 0 ? fb_h_ : 800, std::int64_t(last_t_ * 1e9));
+  add("name", "study");
+  add("stage", stage_ == Stage::Author ? "author" : stage_ == Stage::ReaderId ? "reader_id" : "session");
+  add("title", s.title);
+  add("body", s.body);
+  add("banner", s.banner);
+  add("status", s.status);
+  add("footer", s.footer);
+  add("editor", s.editor ? "open" : "closed");
+  if (s.editor) {
+    add("editor_primary", s.editor->texts[0]);
+    add("editor_secondary", s.editor->texts[1]);
+    add("editor_message", s.editor->message);
+  }
 }
 
 void StudyMode::author_delete() {

@@ -10,7 +10,8 @@
 // surface under it); "no" still possible until the time runs out; time-outs on the clock.
 //
 // Author mode: the kiosk as usual plus: save the current view as a new case, mark the expert's point,
-// size its tolerance circle, update or delete the selected case; every change is saved atomically.
+// size its tolerance circle, update or delete the selected case, edit its questions on screen (Ctrl+E or a
+// click on the question band: question_editor.h); every change is saved atomically, in place.
 //
 // Script controls (besides study.yes / study.no / study.next of the control registry):
 //   study.show (trigger)                 show the image (question screen)
@@ -39,6 +40,7 @@
 #include "app/study/study_file.h"
 #include "controls.h"
 #include "platform/display/display.h"
+#include "question_editor.h"
 #include "study_pick.h"
 #include "study_screen.h"
 
@@ -114,6 +116,8 @@ class StudyMode {
   bool case_rocking() const;
   bool session_finished() const;
   StudyScreen screen(int w, int h, std::int64_t now_ns) const;  // what draw() shows (tests, screenshots)
+  // The screen's text for the kiosk's state dump (--dump-state): what a test can check was on display.
+  void describe(const std::function<void(const std::string&, const std::string&)>& add) const;
 
  private:
   enum class Stage { ReaderId, Session, Author };
@@ -134,6 +138,10 @@ class StudyMode {
   void author_store(bool as_new);
   void author_delete();
   void save_case(const study::Study& next, const std::string& old_id, const std::string& new_id);
+  void author_edit_questions();
+  bool editor_event(const UiEvent& u, int w, int h);  // while the question editor is open: every key is its
+  bool save_questions();                             // false: refused (the editor says why and stays open)
+  QuestionEditor editor_;
   static constexpr double kConfirmS = 5.0;
   std::string delete_pending_;    // a case whose deletion waits for its confirmation
   std::int64_t delete_asked_ns_ = 0;

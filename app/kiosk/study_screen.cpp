@@ -35,7 +35,43 @@ void centred_text(ImDrawList* dl, float size, float cx, float y, float wrap, ImU
   }
 }
 
+// The editor panel's geometry, in em from the top band (the fields and their labels).
+constexpr float kPanelTop = 0.4f, kFirstLabel = 1.7f, kFieldStep = 5.0f, kLabelToBox = 0.8f, kBoxH = 3.4f;
+
+void draw_editor(ImDrawList* dl, const StudyLayout& L, const StudyScreen::Editor& e, float W) {
+  const float em = L.em;
+  ImFont* font = ImGui::GetFont();
+  const float y0 = L.top.y1 + kPanelTop * em, y1 = y0 + (kFirstLabel + 2 * kFieldStep + 2.4f) * em;
+  dl->AddRectFilled(ImVec2(0.5f * em, y0), ImVec2(W - 0.5f * em, y1), IM_COL32(24, 28, 38, 250), em * 0.3f);
+  dl->AddRect(ImVec2(0.5f * em, y0), ImVec2(W - 0.5f * em, y1), IM_COL32(150, 190, 255, 255), em * 0.3f, 0, 2.f);
+  centred_text(dl, em * 0.75f, 0.5f * W, y0 + 0.45f * em, W - 2 * em, IM_COL32(245, 245, 245, 255), e.title);
+  for (int i = 0; i < 2; ++i) {
+    const PixelRect r = question_field_rect(L, i);
+    const bool active = i == e.field;
+    dl->AddText(font, em * 0.6f, ImVec2(r.x0, r.y0 - kLabelToBox * em), IM_COL32(180, 180, 190, 255),
+                e.labels[size_t(i)].c_str());
+    dl->AddRectFilled(ImVec2(r.x0, r.y0), ImVec2(r.x1, r.y1), IM_COL32(8, 10, 14, 255), em * 0.15f);
+    dl->AddRect(ImVec2(r.x0, r.y0), ImVec2(r.x1, r.y1), active ? IM_COL32(255, 220, 40, 255) : IM_COL32(90, 100, 120, 255),
+                em * 0.15f, 0, active ? 3.f : 1.f);
+    // The cursor is a bar in the text itself, so it wraps with it.
+    std::string t = e.texts[size_t(i)];
+    if (active) t.insert(std::min(e.cursor, t.size()), "|");
+    dl->AddText(font, em * 0.8f, ImVec2(r.x0 + 0.3f * em, r.y0 + 0.25f * em), IM_COL32(245, 245, 245, 255), t.c_str(),
+                nullptr, r.width() - 0.6f * em);
+  }
+  const float yb = question_field_rect(L, 1).y1 + 0.35f * em;
+  if (!e.message.empty())
+    centred_text(dl, em * 0.65f, 0.5f * W, yb, W - 2 * em, IM_COL32(255, 120, 100, 255), e.message);
+  centred_text(dl, em * 0.55f, 0.5f * W, yb + 0.9f * em, W - 2 * em, IM_COL32(180, 180, 190, 255), e.hint);
+}
+
 }  // namespace
+
+PixelRect question_field_rect(const StudyLayout& L, int i) {
+  const float em = L.em;
+  const float y = L.top.y1 + (kPanelTop + kFirstLabel + float(i) * kFieldStep + kLabelToBox) * em;
+  return {1.5f * em, y, L.top.x1 - 1.5f * em, y + kBoxH * em};
+}
 
 void draw_study_screen(const StudyScreen& s, int w, int h) {
   ImGuiIO& io = ImGui::GetIO();
@@ -99,6 +135,8 @@ void draw_study_screen(const StudyScreen& s, int w, int h) {
     dl->AddRect(ImVec2(b.x0, b.y0), ImVec2(b.x1, b.y1), IM_COL32(150, 190, 255, 255), em * 0.3f, 0, 2.f);
     centred_text(dl, em, 0.5f * (b.x0 + b.x1), 0.5f * (b.y0 + b.y1) - 0.55f * em, b.x1 - b.x0, white, b.label);
   }
+  if (!s.status.empty()) centred_text(dl, em * 0.6f, 0.5f * W, L.slots[0].y0, W - em, dim, s.status);
+  if (s.editor) draw_editor(dl, L, *s.editor, W);
   if (!s.footer.empty()) centred_text(dl, em * 0.55f, 0.5f * W, L.footer_y, W - em, dim, s.footer);
   if (!s.readout.empty()) {  // in the middle slot, which has no button while the image is shown
     const PixelRect& c = L.slots[int(ButtonSlot::Centre)];

@@ -26,7 +26,22 @@ struct StudyScreen {
   std::optional<std::array<float, 4>> arrow;      // from x, y, to x, y (pixels)
   std::optional<std::array<float, 3>> circle;     // centre x, y, radius (pixels)
   double time_left_fraction = -1;                 // a bar while the clock runs; < 0: none
+  std::string status;       // author mode: the second question and the case's state, in the button row
+
+  // Author mode: the question editor (question_editor.h), drawn over the image.
+  struct Editor {
+    std::string title;        // which case
+    std::array<std::string, 2> labels, texts;
+    int field = 0;            // the field with the cursor
+    size_t cursor = 0;        // byte offset in texts[field]
+    std::string hint;         // its keys
+    std::string message;      // why a confirmation was refused
+  };
+  std::optional<Editor> editor;
 };
+
+// Where the question editor's field `i` (0, 1) is drawn: clicks there choose the field.
+PixelRect question_field_rect(const StudyLayout& layout, int i);
 
 // Draws into the bound framebuffer (w x h), after the image; the kiosk's HUD context (hud.h) must exist.
 void draw_study_screen(const StudyScreen& screen, int w, int h);

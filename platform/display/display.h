@@ -19,16 +19,20 @@ const char* to_string(DisplayKind kind);
 namespace keys {
 constexpr int Space = 32, Minus = 45, Slash = 47, Equal = 61, LeftBracket = 91, RightBracket = 93, Backspace = 259,
               Escape = 256, Enter = 257, Tab = 258, Right = 262, Left = 263, Down = 264, Up = 265, PageUp = 266,
-              PageDown = 267, Home = 268, F1 = 290, F12 = 301, KpAdd = 334, KpSubtract = 333;
+              PageDown = 267, Home = 268, End = 269, Delete = 261, F1 = 290, F12 = 301, KpAdd = 334,
+              KpSubtract = 333, KpEnter = 335;
 constexpr int ModShift = 1, ModControl = 2, ModAlt = 4;
 }  // namespace keys
 
 struct UiEvent {
-  enum Type { KeyDown, KeyRepeat, KeyUp, ButtonDown, ButtonUp, PointerMove, Scroll, CloseRequest } type;
+  enum Type { KeyDown, KeyRepeat, KeyUp, ButtonDown, ButtonUp, PointerMove, Scroll, CloseRequest, Text } type;
   int key = 0;          // keys:: code (KeyDown/Repeat/Up) or button 0 left, 1 right, 2 middle
   int mods = 0;         // keys::Mod* bits
   double x = 0, y = 0;  // pointer position in framebuffer pixels (all pointer events), or scroll offsets
   std::int64_t time_ns = 0;  // CLOCK_MONOTONIC
+  // Text: the character typed, after the keyboard layout, dead keys and compose (the window system's text
+  // input; it comes besides the key's KeyDown). Only the window backend has it.
+  char32_t text = 0;
 };
 
 struct DisplayOptions {

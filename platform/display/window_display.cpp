@@ -55,6 +55,11 @@ class WindowDisplay final : public Display {
       e.mods = mods_of(mods);
       self->push(e);
     });
+    glfwSetCharCallback(window_, [](GLFWwindow* win, unsigned int codepoint) {
+      UiEvent e{UiEvent::Text};
+      e.text = char32_t(codepoint);
+      static_cast<WindowDisplay*>(glfwGetWindowUserPointer(win))->push(e);
+    });
     glfwSetMouseButtonCallback(window_, [](GLFWwindow* win, int button, int action, int mods) {
       auto* self = static_cast<WindowDisplay*>(glfwGetWindowUserPointer(win));
       UiEvent e{action == GLFW_PRESS ? UiEvent::ButtonDown : UiEvent::ButtonUp};

@@ -20,9 +20,10 @@ target_compile_definitions(test_kiosk PRIVATE FOCUSDVR_KIOSK_BIN="$<TARGET_FILE:
 
 # Study mode in the kiosk (app/kiosk/study_*): unit tests and scripted headless sessions against the database.
 if(TARGET focusdvr_study)
-  focusdvr_add_test(test_study_mode test_study_mode.cpp test_study_mode_runs.cpp test_study_trust.cpp child_process.cpp
+  focusdvr_add_test(test_study_mode test_study_mode.cpp test_study_mode_runs.cpp test_study_trust.cpp
+    test_study_questions.cpp test_question_editor.cpp child_process.cpp
     ${CMAKE_SOURCE_DIR}/app/kiosk/study_pick.cpp ${CMAKE_SOURCE_DIR}/app/kiosk/study_scene_toml.cpp
-    ${CMAKE_SOURCE_DIR}/app/kiosk/study_layout.cpp)
+    ${CMAKE_SOURCE_DIR}/app/kiosk/study_layout.cpp ${CMAKE_SOURCE_DIR}/app/kiosk/question_editor.cpp)
   target_include_directories(test_study_mode PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(test_study_mode PRIVATE focusdvr_kiosk_core focusdvr_study focusdvr_image_io)
   add_dependencies(test_study_mode focusdvr)
