@@ -126,7 +126,8 @@ Hud::~Hud() {
   ImGui::DestroyContext();
 }
 
-void Hud::draw(const HudModel& m, int w, int h, double dt_s) {
+void Hud::draw(const HudModel& m, int w, int h, double dt_s, int top, int bottom) {
+  const float y0 = float(top), y1 = float(bottom < 0 ? h : bottom);
   ImGuiIO& io = ImGui::GetIO();
   io.DisplaySize = ImVec2(float(w), float(h));
   io.DeltaTime = float(std::max(dt_s, 1e-4));
@@ -143,7 +144,7 @@ void Hud::draw(const HudModel& m, int w, int h, double dt_s) {
                                  ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoInputs;
   const float margin = float(font_px_) * 0.5f;
   ImGui::SetNextWindowBgAlpha(0.6f);
-  ImGui::SetNextWindowPos(ImVec2(margin, margin));
+  ImGui::SetNextWindowPos(ImVec2(margin, y0 + margin));
   ImGui::Begin("lens", nullptr, flags);
   ImGui::Text("Focus %.0f mm from the eye%s%s", m.focus_mm, m.focus_locked ? "  [LOCK]" : "", m.sweeping ? "  [SWEEP]" : "");
   ImGui::Text("Aperture %.1f mm (A/Z)", m.aperture_mm);
@@ -168,7 +169,7 @@ void Hud::draw(const HudModel& m, int w, int h, double dt_s) {
   ImGui::End();
 
   ImGui::SetNextWindowBgAlpha(0.6f);
-  ImGui::SetNextWindowPos(ImVec2(float(w) - margin, margin), ImGuiCond_Always, ImVec2(1.f, 0.f));
+  ImGui::SetNextWindowPos(ImVec2(float(w) - margin, y0 + margin), ImGuiCond_Always, ImVec2(1.f, 0.f));
   ImGui::Begin("frame", nullptr, flags);
   ImGui::Text("frame %.1f ms", m.frame_ms);
   ImGui::Text("render %.1f ms", m.render_ms);
@@ -183,7 +184,7 @@ void Hud::draw(const HudModel& m, int w, int h, double dt_s) {
 
   if (!m.patient.empty()) {  // bottom left, where a reader checks it before reading
     ImGui::SetNextWindowBgAlpha(0.6f);
-    ImGui::SetNextWindowPos(ImVec2(margin, float(h) - margin), ImGuiCond_Always, ImVec2(0.f, 1.f));
+    ImGui::SetNextWindowPos(ImVec2(margin, y1 - margin), ImGuiCond_Always, ImVec2(0.f, 1.f));
     ImGui::Begin("patient", nullptr, flags);
     ImGui::Text("%s", m.patient.c_str());
     ImGui::End();
@@ -191,7 +192,7 @@ void Hud::draw(const HudModel& m, int w, int h, double dt_s) {
 
   if (!m.message.empty()) {
     ImGui::SetNextWindowBgAlpha(0.6f);
-    ImGui::SetNextWindowPos(ImVec2(float(w) * 0.5f, float(h) - margin), ImGuiCond_Always, ImVec2(0.5f, 1.f));
+    ImGui::SetNextWindowPos(ImVec2(float(w) * 0.5f, y1 - margin), ImGuiCond_Always, ImVec2(0.5f, 1.f));
     ImGui::Begin("message", nullptr, flags);
     ImGui::Text("%s", m.message.c_str());
     ImGui::End();

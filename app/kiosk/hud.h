@@ -48,7 +48,9 @@ class Hud {
   Hud(const Hud&) = delete;
   Hud& operator=(const Hud&) = delete;
   // Draws into the bound framebuffer of size w x h.
-  void draw(const HudModel& model, int w, int h, double dt_s);
+  // The panels sit in the corners of the rows [top, bottom) of the w x h framebuffer (bottom < 0: h), so a
+  // mode's bands above and below its image (the study's question and buttons) stay clear.
+  void draw(const HudModel& model, int w, int h, double dt_s, int top = 0, int bottom = -1);
 
  private:
   double font_px_;

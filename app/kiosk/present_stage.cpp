@@ -10,8 +10,12 @@ PresentStage::PresentStage(std::unique_ptr<Display> display, double hud_font_px,
 void PresentStage::compose(const Region& r, const HudModel* hud, double dt_s, const std::function<void()>& overlay) {
   const int w = width(), h = height();
   presenter_->draw(display_->framebuffer(), w, h, r.x, r.y, r.w, r.h);
-  if (hud) hud_->draw(*hud, w, h, dt_s);
+  // A mode with bands around its image (the study author's screen) paints them solid: the HUD then goes over
+  // them, in the rows of the image, complete rather than cut at the image's edges.
+  const bool banded = r.y > 0 || r.y + r.h < h;
+  if (hud && !banded) hud_->draw(*hud, w, h, dt_s);
   if (overlay) overlay();
+  if (hud && banded) hud_->draw(*hud, w, h, dt_s, r.y, r.y + r.h);
   // A screenshot is the framebuffer before the swap (afterwards its contents are undefined).
   if (keep_screenshot_) screenshot_ = read_framebuffer_rgba(w, h), shot_w_ = w, shot_h_ = h;
 }

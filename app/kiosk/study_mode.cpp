@@ -472,7 +472,8 @@ StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
   const std::string progress = "Case " + std::to_string(std::min(session_->cases_done() + 1, session_->cases_total())) +
                                " of " + std::to_string(session_->cases_total());
   if (ack_active_) {  // between cases: what happened, until the next screen can be trusted to be seen
-    s.title = progress;
+    // The case that has just ended (cases_done() already counts it), not the next one.
+    s.title = "Case " + std::to_string(std::max(1, session_->cases_done())) + " of " + std::to_string(session_->cases_total());
     s.body = ack_text_;
     return s;
   }
