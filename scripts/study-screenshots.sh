@@ -26,6 +26,7 @@ Xvfb :$NUM -screen 0 1920x1200x24 -nolisten tcp >"$WORK/xvfb.log" 2>&1 &
 XPID=$!
 for _ in $(seq 100); do [ -e /tmp/.X11-unix/X$NUM ] && break; sleep 0.05; done
 export DISPLAY=:$NUM
+cd "$WORK"  # relative study paths: the screens' messages name the file as given, not this machine's folders
 printf '[render]\nbackend = "cpu"\n' >"$WORK/kiosk.toml"
 
 # Starts the kiosk (arguments after the name), waits for PATTERN in its log, then for SETTLE seconds, and takes
@@ -64,17 +65,19 @@ converged() {  # the kiosk's view has converged (state dump on SIGUSR1)
 }
 
 for SIZE in "${SIZES[@]}"; do
-  # Reader screens: a fresh session each (its own database), time limit 3 s for the time-outs.
+  # Reader screens: a fresh session each (its own database) on the demo's first case alone (with a next case,
+  # its scene would load while the acknowledgement is up and the kiosk would see SIGTERM only after drawing
+  # that case's question), time limit 3 s for the time-outs.
   for shot in answer-recorded time-is-up-no-answer time-is-up-after-yes; do
     rm -rf "$WORK/s"
     mkdir -p "$WORK/s"
-    sed 's/^time_limit_s = 15$/time_limit_s = 3/' "$DEMO" >"$WORK/s/demo.toml"
+    sed 's/^time_limit_s = 15$/time_limit_s = 3/' "$DEMO" | awk '/^\[\[case\]\]/ { n++ } n < 2' >s/demo.toml
     case $shot in
       answer-recorded) printf 'converged study.show trigger\n+1200 study.no trigger\n' ;;
       time-is-up-no-answer) printf 'converged study.show trigger\n' ;;
       time-is-up-after-yes) printf 'converged study.show trigger\n+800 study.yes trigger\n' ;;
     esac >"$WORK/s/s.script"
-    start "study-$shot" "$SIZE" --study "$WORK/s/demo.toml" --reader shots --script "$WORK/s/s.script"
+    start "study-$shot" "$SIZE" --study s/demo.toml --reader shots --script s/s.script
     case $shot in
       answer-recorded) wait_log "study: Answer recorded" ;;
       *) wait_log "study: Time is up" ;;
@@ -85,20 +88,21 @@ for SIZE in "${SIZES[@]}"; do
 
   # Author screens on a copy of the demo study.
   cp "$DEMO" "$WORK/author.toml"
-  start "author-question-editor" "$SIZE" --study "$WORK/author.toml" --author --dump-state "$WORK/state.json"
+  start "author-question-editor" "$SIZE" --study author.toml --author --dump-state "$WORK/state.json"
   wait_log "display: window"
   converged
   xdotool mousemove 300 300
   xdotool key ctrl+e
   xdotool key --delay 20 End BackSpace BackSpace BackSpace BackSpace BackSpace BackSpace BackSpace BackSpace BackSpace \
     BackSpace BackSpace BackSpace BackSpace BackSpace BackSpace BackSpace BackSpace BackSpace BackSpace BackSpace
-  xdotool type --delay 30 "Is there a stenosis of more than 50 % (NASCET) "
-  xdotool type --delay 300 "≥?"
+  xdotool type --delay 30 "Is there a stenosis of "
+  xdotool type --delay 300 "≥ 5"  # beyond ASCII: slowly (xdotool maps it to a spare key code for a moment)
+  xdotool type --delay 30 "0 % (NASCET)?"
   xdotool key Tab End
   sleep 1
   finish
 
-  start "author-question-refused" "$SIZE" --study "$WORK/author.toml" --author --dump-state "$WORK/state.json"
+  start "author-question-refused" "$SIZE" --study author.toml --author --dump-state "$WORK/state.json"
   wait_log "display: window"
   converged
   xdotool mousemove 300 300
@@ -108,7 +112,7 @@ for SIZE in "${SIZES[@]}"; do
   sleep 0.5
   finish
 
-  start "author-question-saved" "$SIZE" --study "$WORK/author.toml" --author --dump-state "$WORK/state.json"
+  start "author-question-saved" "$SIZE" --study author.toml --author --dump-state "$WORK/state.json"
   wait_log "display: window"
   converged
   xdotool mousemove 300 300
@@ -121,4 +125,8 @@ for SIZE in "${SIZES[@]}"; do
   finish
 done
 diff "$DEMO" "$WORK/author.toml" >"$OUT/author-edit.diff" || true  # what the author's edit changed in the file
+# Palette PNGs (a few hundred colours suffice for these screens) when pngquant is there: a third of the size.
+if command -v pngquant >/dev/null; then
+  for f in "$OUT"/*.png; do pngquant --quality 70-95 --speed 1 --force --output "$f" "$f"; done
+fi
 echo "screenshots in $OUT"
