@@ -359,9 +359,8 @@ void Kiosk::render_frame(std::int64_t now) {
   }
   if (view_.converged() || view_.sweeping()) write_pending_snapshots();
   HudModel m;
-  const bool hud = hud_visible_ && (!mode_ || !mode_->covers_hud());
-  if (hud) m = hud_model(), m.refine_frames = refine;
-  present_->compose({ir.x, ir.y, ir.w, ir.h}, hud ? &m : nullptr,
+  if (hud_visible_) m = hud_model(), m.refine_frames = refine;
+  present_->compose({ir.x, ir.y, ir.w, ir.h}, hud_visible_ ? &m : nullptr,
                     last_frame_ns_ ? double(now - last_frame_ns_) * 1e-9 : 1.0 / 60, [&] {
                       if (mode_) mode_->draw(dw, dh, now_ns());  // on display from now (after the render)
                     });
@@ -371,7 +370,7 @@ void Kiosk::render_frame(std::int64_t now) {
 // The last image again with the overlays as they are now (HUD, message, the mode's screen): no render.
 void Kiosk::recomposite() {
   const KioskMode::ImageRegion ir = image_region();
-  const bool hud = hud_visible_ && (!mode_ || (mode_->shows_image() && !mode_->covers_hud()));
+  const bool hud = hud_visible_ && (!mode_ || mode_->shows_image());
   HudModel m;
   if (hud) m = hud_model(), m.refine_frames = refine_frames();
   present_->compose({ir.x, ir.y, ir.w, ir.h}, hud ? &m : nullptr, 1.0 / 60, [&] {
@@ -431,9 +430,8 @@ void Kiosk::rock_step(std::int64_t now) {
   std::int64_t shown_at = 0;
   auto compose = [&] {
     HudModel m;
-    const bool hud = hud_visible_ && (!mode_ || !mode_->covers_hud());
-    if (hud) m = hud_model(), m.refine_frames = refine_frames();
-    present_->compose({ir.x, ir.y, ir.w, ir.h}, hud ? &m : nullptr,
+    if (hud_visible_) m = hud_model(), m.refine_frames = refine_frames();
+    present_->compose({ir.x, ir.y, ir.w, ir.h}, hud_visible_ ? &m : nullptr,
                       last_frame_ns_ ? double(now - last_frame_ns_) * 1e-9 : 1.0 / 60, [&] {
                         if (mode_) mode_->draw(present_->width(), present_->height(), now_ns());
                       });

@@ -81,9 +81,6 @@ class KioskMode {
   // Whether the idle rock may start by itself (a study case rocks only when its file says so).
   virtual bool allows_idle_rocking() const { return true; }
 
-  // The mode's screen has a panel where the HUD would be (the study author's question editor): no HUD now.
-  virtual bool covers_hud() const { return false; }
-
   // Lines for the state dump (--dump-state): the mode's own state.
   virtual void describe(std::function<void(const std::string& key, const std::string& value)> add) const {
     (void)add;

@@ -10,12 +10,10 @@ PresentStage::PresentStage(std::unique_ptr<Display> display, double hud_font_px,
 void PresentStage::compose(const Region& r, const HudModel* hud, double dt_s, const std::function<void()>& overlay) {
   const int w = width(), h = height();
   presenter_->draw(display_->framebuffer(), w, h, r.x, r.y, r.w, r.h);
-  // A mode with bands around its image (the study author's screen) paints them solid: the HUD then goes over
-  // them, in the rows of the image, complete rather than cut at the image's edges.
-  const bool banded = r.y > 0 || r.y + r.h < h;
-  if (hud && !banded) hud_->draw(*hud, w, h, dt_s);
+  // The HUD's panels in the rows of the image: a mode's bands above and below it (the study author's question
+  // and state) stay clear; the mode's screen comes after, over the HUD (the author's question editor).
+  if (hud) hud_->draw(*hud, w, h, dt_s, r.y, r.y + r.h);
   if (overlay) overlay();
-  if (hud && banded) hud_->draw(*hud, w, h, dt_s, r.y, r.y + r.h);
   // A screenshot is the framebuffer before the swap (afterwards its contents are undefined).
   if (keep_screenshot_) screenshot_ = read_framebuffer_rgba(w, h), shot_w_ = w, shot_h_ = h;
 }

@@ -27,7 +27,6 @@ class StudyKioskMode : public KioskMode {
   bool needs_redraw(std::int64_t now) const override { return study_.needs_redraw(now); }
   double seconds_until_due(std::int64_t now) const override { return study_.seconds_until_due(now); }
   bool hud_allowed() const override { return study_.hud_allowed(); }
-  bool covers_hud() const override { return study_.editing(); }
   ImageRegion image_region(int w, int h) const override {
     const PixelRect p = study_.layout(w, h).image;
     return {int(p.x0), int(p.y0), std::max(1, int(p.width())), std::max(1, int(p.height()))};

@@ -419,6 +419,9 @@ StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
 
   if (stage_ == Stage::Author) {
     s.hide_image = false;
+    // Outside the image the presenter's black stays: the HUD (drawn before this screen) lies beside the image,
+    // and solid bands would paint over it.
+    s.bands = false;
     const study::Case* c = shown_case();
     char line[256];
     std::snprintf(line, sizeof line, "AUTHOR %s  |  %s  |  circle %.0f mm  |  %s%s", study_.name.c_str(),

@@ -110,7 +110,6 @@ class StudyMode {
   }
 
   bool hud_allowed() const { return opt_.author; }
-  bool editing() const { return editor_.is_open(); }  // the author's question editor is on screen
   // The crosshair, 0..1 of the image (author mode picks "focus along" points with it).
   std::pair<double, double> crosshair() const { return {pointer_u_, pointer_v_}; }
   // The current trial asks for rocking (an interactive case with rocking = true).

@@ -42,7 +42,7 @@ void draw_editor(ImDrawList* dl, const StudyLayout& L, const StudyScreen::Editor
   const float em = L.em;
   ImFont* font = ImGui::GetFont();
   const float y0 = L.top.y1 + kPanelTop * em, y1 = y0 + (kFirstLabel + 2 * kFieldStep + 2.4f) * em;
-  dl->AddRectFilled(ImVec2(0.5f * em, y0), ImVec2(W - 0.5f * em, y1), IM_COL32(24, 28, 38, 250), em * 0.3f);
+  dl->AddRectFilled(ImVec2(0.5f * em, y0), ImVec2(W - 0.5f * em, y1), IM_COL32(24, 28, 38, 255), em * 0.3f);  // opaque: the HUD is under it
   dl->AddRect(ImVec2(0.5f * em, y0), ImVec2(W - 0.5f * em, y1), IM_COL32(150, 190, 255, 255), em * 0.3f, 0, 2.f);
   centred_text(dl, em * 0.75f, 0.5f * W, y0 + 0.45f * em, W - 2 * em, IM_COL32(245, 245, 245, 255), e.title);
   for (int i = 0; i < 2; ++i) {
@@ -87,7 +87,7 @@ void draw_study_screen(const StudyScreen& s, int w, int h) {
 
   if (s.hide_image) {
     dl->AddRectFilled(ImVec2(0, 0), ImVec2(W, H), IM_COL32(18, 20, 26, 255));
-  } else {
+  } else if (s.bands) {
     // The bands around the image are solid, so their text is legible whatever the image shows; the image
     // itself is covered by nothing but the study's marks (arrow, crosshair, circle).
     const ImU32 band = IM_COL32(18, 20, 26, 255);

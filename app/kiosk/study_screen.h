@@ -16,6 +16,7 @@ namespace fdvr {
 struct StudyScreen {
   StudyLayout layout;       // where the image, the bands and the buttons are (study_layout.h)
   bool hide_image = true;   // question, rest, reader ID and end screens: nothing of the case is seen
+  bool bands = true;        // paint the bands around the image (the author's screen does not: its HUD is there)
   std::string title;        // top line ("Case 3 of 35")
   std::string body;         // centred, wrapped (the question on the hidden-image screens)
   std::string banner;       // the question band above the image (the primary or secondary question)

@@ -20,14 +20,16 @@ target_compile_definitions(test_kiosk PRIVATE FOCUSDVR_KIOSK_BIN="$<TARGET_FILE:
 
 # Study mode in the kiosk (app/kiosk/study_*): unit tests and scripted headless sessions against the database.
 if(TARGET focusdvr_study)
-  focusdvr_add_test(test_study_mode test_study_mode.cpp test_study_mode_runs.cpp test_study_trust.cpp
-    test_study_questions.cpp test_question_editor.cpp child_process.cpp
+  focusdvr_add_test(test_study_mode test_study_mode.cpp test_study_mode_runs.cpp test_study_trust.cpp child_process.cpp
     ${CMAKE_SOURCE_DIR}/app/kiosk/study_pick.cpp ${CMAKE_SOURCE_DIR}/app/kiosk/study_scene_toml.cpp
-    ${CMAKE_SOURCE_DIR}/app/kiosk/study_layout.cpp ${CMAKE_SOURCE_DIR}/app/kiosk/question_editor.cpp)
+    ${CMAKE_SOURCE_DIR}/app/kiosk/study_layout.cpp)
   target_include_directories(test_study_mode PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(test_study_mode PRIVATE focusdvr_kiosk_core focusdvr_study focusdvr_image_io)
   add_dependencies(test_study_mode focusdvr)
   target_compile_definitions(test_study_mode PRIVATE FOCUSDVR_KIOSK_BIN="$<TARGET_FILE:focusdvr>")
+  # The author's question editor: its text field alone, and edited on screen in a window (Xvfb, xdotool).
+  target_sources(test_study_mode PRIVATE test_question_editor.cpp test_study_questions.cpp
+    ${CMAKE_SOURCE_DIR}/app/kiosk/question_editor.cpp)
 endif()
 
 # The study browser on a real study store (platform/store), series made with GDCM from the shared CT head.

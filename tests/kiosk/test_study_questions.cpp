@@ -83,7 +83,7 @@ class XServer {
   Child x_;
 };
 
-TEST(StudyAuthorQuestions, EditedOnScreenAndSavedInPlace) {
+TEST(StudyKioskAuthor, QuestionsEditedOnScreenAreSavedInPlace) {
   const std::string xvfb = find_program({"/usr/bin/Xvfb", "/usr/local/bin/Xvfb"});
   const std::string xdotool = find_program({"/usr/bin/xdotool", "/usr/local/bin/xdotool"});
   if (xvfb.empty() || xdotool.empty()) GTEST_SKIP() << "needs Xvfb and xdotool (scripts/install-deps.sh)";
