@@ -476,7 +476,8 @@ StudyScreen StudyMode::screen(int w, int h, std::int64_t now_ns) const {
                                " of " + std::to_string(session_->cases_total());
   if (ack_active_) {  // between cases: what happened, until the next screen can be trusted to be seen
     // The case that has just ended (cases_done() already counts it), not the next one.
-    s.title = "Case " + std::to_string(std::max(1, session_->cases_done())) + " of " + std::to_string(session_->cases_total());
+    s.title = "Case " + std::to_string(std::max(1, session_->cases_done())) + " of " +
+              std::to_string(session_->cases_total());
     s.body = ack_text_;
     return s;
   }
@@ -761,7 +762,8 @@ void StudyMode::save_case(const study::Study& next, const std::string& old_id, c
 
 void StudyMode::author_edit_questions() {
   dirty_ = true;
-  if (selected_ < 0) return note("no case selected: Ctrl+N saves the view as a case, then Ctrl+E edits its questions", 0);
+  if (selected_ < 0)
+    return note("no case selected: Ctrl+N saves the view as a case, then Ctrl+E edits its questions", 0);
   const study::Case& c = study_.cases[size_t(selected_)];
   marking_ = false;
   editor_.open(c.id, c.primary_question, c.secondary_question);

@@ -42,7 +42,8 @@ void draw_editor(ImDrawList* dl, const StudyLayout& L, const StudyScreen::Editor
   const float em = L.em;
   ImFont* font = ImGui::GetFont();
   const float y0 = L.top.y1 + kPanelTop * em, y1 = y0 + (kFirstLabel + 2 * kFieldStep + 2.4f) * em;
-  dl->AddRectFilled(ImVec2(0.5f * em, y0), ImVec2(W - 0.5f * em, y1), IM_COL32(24, 28, 38, 255), em * 0.3f);  // opaque: the HUD is under it
+  // Opaque: the HUD is under it.
+  dl->AddRectFilled(ImVec2(0.5f * em, y0), ImVec2(W - 0.5f * em, y1), IM_COL32(24, 28, 38, 255), em * 0.3f);
   dl->AddRect(ImVec2(0.5f * em, y0), ImVec2(W - 0.5f * em, y1), IM_COL32(150, 190, 255, 255), em * 0.3f, 0, 2.f);
   centred_text(dl, em * 0.75f, 0.5f * W, y0 + 0.45f * em, W - 2 * em, IM_COL32(245, 245, 245, 255), e.title);
   for (int i = 0; i < 2; ++i) {
@@ -51,8 +52,8 @@ void draw_editor(ImDrawList* dl, const StudyLayout& L, const StudyScreen::Editor
     dl->AddText(font, em * 0.6f, ImVec2(r.x0, r.y0 - kLabelToBox * em), IM_COL32(180, 180, 190, 255),
                 e.labels[size_t(i)].c_str());
     dl->AddRectFilled(ImVec2(r.x0, r.y0), ImVec2(r.x1, r.y1), IM_COL32(8, 10, 14, 255), em * 0.15f);
-    dl->AddRect(ImVec2(r.x0, r.y0), ImVec2(r.x1, r.y1), active ? IM_COL32(255, 220, 40, 255) : IM_COL32(90, 100, 120, 255),
-                em * 0.15f, 0, active ? 3.f : 1.f);
+    const ImU32 edge = active ? IM_COL32(255, 220, 40, 255) : IM_COL32(90, 100, 120, 255);
+    dl->AddRect(ImVec2(r.x0, r.y0), ImVec2(r.x1, r.y1), edge, em * 0.15f, 0, active ? 3.f : 1.f);
     // The cursor is a bar in the text itself, so it wraps with it.
     std::string t = e.texts[size_t(i)];
     if (active) t.insert(std::min(e.cursor, t.size()), "|");

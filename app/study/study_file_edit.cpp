@@ -209,7 +209,8 @@ std::string set_case_string(const std::string& text, const std::string& id, cons
     ++p;
     while (p < end && (text[p] == ' ' || text[p] == '\t')) ++p;
     const size_t e = string_end(text, p);
-    if (e == std::string::npos) throw InputError("case '" + id + "' key '" + key + "': the file's value is not a string");
+    if (e == std::string::npos)
+      throw InputError("case '" + id + "' key '" + key + "': the file's value is not a string");
     out = text.substr(0, p) + literal + text.substr(e);
     found = true;
   }

@@ -106,7 +106,8 @@ TEST(StudyKioskAuthor, QuestionsEditedOnScreenAreSavedInPlace) {
   auto state = [&] {
     std::remove(state_path.c_str());
     kill(k.pid, SIGUSR1);
-    for (int i = 0; i < 400 && !file_exists(state_path); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    for (int i = 0; i < 400 && !file_exists(state_path); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(25));
     return nlohmann::json::parse(read_file(state_path), nullptr, false);
   };
   auto xdo = [&](std::vector<std::string> args) {
@@ -157,7 +158,8 @@ TEST(StudyKioskAuthor, QuestionsEditedOnScreenAreSavedInPlace) {
   s = state();
   EXPECT_EQ(s["mode"]["editor"], "closed");
   EXPECT_EQ(s["mode"]["banner"], primary) << "the question band shows the new question at once";
-  EXPECT_NE(s["mode"]["status"].get<std::string>().find("After yes: " + secondary), std::string::npos) << s["mode"].dump();
+  EXPECT_NE(s["mode"]["status"].get<std::string>().find("After yes: " + secondary), std::string::npos)
+      << s["mode"].dump();
   kill(k.pid, SIGTERM);
   ASSERT_EQ(wait_for(k, 60), 0) << read_file(dir + "/log.txt");
   k.pid = -1;
@@ -175,7 +177,8 @@ TEST(StudyKioskAuthor, QuestionsEditedOnScreenAreSavedInPlace) {
   for (size_t i = 0; i < before.size(); ++i)
     if (before[i] != after[i]) changed.push_back(after[i]);
   ASSERT_EQ(changed.size(), 2u) << text;
-  EXPECT_EQ(changed[0], "primary = \"Focus: is the \\\"AVM\\\" nidus at C:\\\\QVAZ\xC3\xA9\xE2\x89\xA5?\"     # the first draft");
+  EXPECT_EQ(changed[0],
+            "primary = \"Focus: is the \\\"AVM\\\" nidus at C:\\\\QVAZ\xC3\xA9\xE2\x89\xA5?\"     # the first draft");
   EXPECT_EQ(changed[1], "secondary = \"" + secondary + "\"");
 }
 
