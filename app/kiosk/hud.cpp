@@ -132,10 +132,11 @@ void help_panel(const HudModel& m, int w, int h, float margin, ImGuiWindowFlags 
   ImGui::End();
 }
 
-// The lens panel (top left), the frame panel (top right), the patient line and the message (bottom).
-void hud_panels(const HudModel& m, int w, int h, float margin, ImGuiWindowFlags flags) {
+// The lens panel (top left), the frame panel (top right), the patient line and the message (bottom), within the
+// rows y0..y1 (the image's rows on the author's study screen; the whole window elsewhere).
+void hud_panels(const HudModel& m, int w, float y0, float y1, float margin, ImGuiWindowFlags flags) {
   ImGui::SetNextWindowBgAlpha(0.6f);
-  ImGui::SetNextWindowPos(ImVec2(margin, margin));
+  ImGui::SetNextWindowPos(ImVec2(margin, y0 + margin));
   ImGui::Begin("lens", nullptr, flags);
   ImGui::Text("Focus %.0f mm from the eye%s%s", m.focus_mm, m.focus_locked ? "  [LOCK]" : "", m.sweeping ? "  [SWEEP]" : "");
   ImGui::Text("Aperture %.1f mm (A/Z)", m.aperture_mm);
@@ -160,7 +161,7 @@ void hud_panels(const HudModel& m, int w, int h, float margin, ImGuiWindowFlags 
   ImGui::End();
 
   ImGui::SetNextWindowBgAlpha(0.6f);
-  ImGui::SetNextWindowPos(ImVec2(float(w) - margin, margin), ImGuiCond_Always, ImVec2(1.f, 0.f));
+  ImGui::SetNextWindowPos(ImVec2(float(w) - margin, y0 + margin), ImGuiCond_Always, ImVec2(1.f, 0.f));
   ImGui::Begin("frame", nullptr, flags);
   ImGui::Text("frame %.1f ms", m.frame_ms);
   ImGui::Text("render %.1f ms", m.render_ms);
@@ -175,7 +176,7 @@ void hud_panels(const HudModel& m, int w, int h, float margin, ImGuiWindowFlags 
 
   if (!m.patient.empty()) {  // bottom left, where a reader checks it before reading
     ImGui::SetNextWindowBgAlpha(0.6f);
-    ImGui::SetNextWindowPos(ImVec2(margin, float(h) - margin), ImGuiCond_Always, ImVec2(0.f, 1.f));
+    ImGui::SetNextWindowPos(ImVec2(margin, y1 - margin), ImGuiCond_Always, ImVec2(0.f, 1.f));
     ImGui::Begin("patient", nullptr, flags);
     ImGui::Text("%s", m.patient.c_str());
     ImGui::End();
@@ -183,7 +184,7 @@ void hud_panels(const HudModel& m, int w, int h, float margin, ImGuiWindowFlags 
 
   if (!m.message.empty()) {
     ImGui::SetNextWindowBgAlpha(0.6f);
-    ImGui::SetNextWindowPos(ImVec2(float(w) * 0.5f, float(h) - margin), ImGuiCond_Always, ImVec2(0.5f, 1.f));
+    ImGui::SetNextWindowPos(ImVec2(float(w) * 0.5f, y1 - margin), ImGuiCond_Always, ImVec2(0.5f, 1.f));
     ImGui::Begin("message", nullptr, flags);
     ImGui::Text("%s", m.message.c_str());
     ImGui::End();
@@ -205,7 +206,11 @@ Hud::Hud(double font_px, const std::string& font_file) : font_px_(font_px) {
         break;
       }
   if (!font.empty() && readable(font)) {
-    io.Fonts->AddFontFromFileTTF(font.c_str(), float(font_px));
+    // Beyond ImGui's default Latin-1: the letters of most European languages, Greek, typographic punctuation
+    // and the comparison signs, so a study author's questions ("Stenose >= 50 %?" with its own signs) show.
+    static const ImWchar kRanges[] = {0x0020, 0x00FF, 0x0100, 0x017F, 0x0370, 0x03FF, 0x2010, 0x205E,
+                                      0x2190, 0x2199, 0x2200, 0x22FF, 0};
+    io.Fonts->AddFontFromFileTTF(font.c_str(), float(font_px), nullptr, kRanges);
   } else {
     ImFontConfig cfg;
     cfg.SizePixels = float(font_px);  // the built-in bitmap font, scaled
@@ -223,7 +228,8 @@ Hud::~Hud() {
   ImGui::DestroyContext();
 }
 
-void Hud::draw(const HudModel& m, int w, int h, double dt_s) {
+void Hud::draw(const HudModel& m, int w, int h, double dt_s, int top, int bottom) {
+  const float y0 = float(top), y1 = float(bottom < 0 ? h : bottom);
   ImGuiIO& io = ImGui::GetIO();
   io.DisplaySize = ImVec2(float(w), float(h));
   io.DeltaTime = float(std::max(dt_s, 1e-4));
@@ -240,7 +246,7 @@ void Hud::draw(const HudModel& m, int w, int h, double dt_s) {
                                  ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
                                  ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoInputs;
   const float margin = float(font_px_) * 0.5f;
-  if (m.panels) hud_panels(m, w, h, margin, flags);
+  if (m.panels) hud_panels(m, w, y0, y1, margin, flags);
   if (m.help) help_panel(m, w, h, margin, flags, help_scale_);
   if (pass + 1 < passes) ImGui::EndFrame();
   }

@@ -10,7 +10,9 @@ PresentStage::PresentStage(std::unique_ptr<Display> display, double hud_font_px,
 void PresentStage::compose(const Region& r, const HudModel* hud, double dt_s, const std::function<void()>& overlay) {
   const int w = width(), h = height();
   presenter_->draw(display_->framebuffer(), w, h, r.x, r.y, r.w, r.h);
-  if (hud) hud_->draw(*hud, w, h, dt_s);
+  // The HUD's panels in the rows of the image: a mode's bands above and below it (the study author's question
+  // and state) stay clear; the mode's screen comes after, over the HUD (the author's question editor).
+  if (hud) hud_->draw(*hud, w, h, dt_s, r.y, r.y + r.h);
   if (overlay) overlay();
   // A screenshot is the framebuffer before the swap (afterwards its contents are undefined).
   if (keep_screenshot_) screenshot_ = read_framebuffer_rgba(w, h), shot_w_ = w, shot_h_ = h;

@@ -28,6 +28,9 @@ if(TARGET focusdvr_study)
   target_link_libraries(test_study_mode PRIVATE focusdvr_kiosk_core focusdvr_study focusdvr_image_io)
   add_dependencies(test_study_mode focusdvr)
   target_compile_definitions(test_study_mode PRIVATE FOCUSDVR_KIOSK_BIN="$<TARGET_FILE:focusdvr>")
+  # The author's question editor: its text field alone, and edited on screen in a window (Xvfb, xdotool).
+  target_sources(test_study_mode PRIVATE test_question_editor.cpp test_study_questions.cpp
+    ${CMAKE_SOURCE_DIR}/app/kiosk/question_editor.cpp)
 endif()
 
 # The study browser on a real study store (platform/store), series made with GDCM from the shared CT head.
