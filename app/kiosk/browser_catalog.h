@@ -28,14 +28,18 @@ struct CatalogStudy {
   std::vector<CatalogSeries> series;
 };
 
+// Who a load is for: the viewer's open (the reader waits for it) or a list thumbnail (in the background).
+enum class LoadPurpose { Open, Thumbnail };
+
 class StudyCatalog {
  public:
   virtual ~StudyCatalog() = default;
   // Studies, the most recent first, each with its series (any thread).
   virtual std::vector<CatalogStudy> studies() = 0;
   // Loads one series as a volume (InputError when it does not load); any thread. `progress` (may be empty)
-  // gets the fraction done, on the loading thread.
-  virtual Volume load(const std::string& series_uid, const std::function<void(double)>& progress = {}) = 0;
+  // gets the fraction done, on the loading thread. An open never waits for a thumbnail's load.
+  virtual Volume load(const std::string& series_uid, const std::function<void(double)>& progress = {},
+                      LoadPurpose purpose = LoadPurpose::Open) = 0;
   // The series shown now (never purged while shown; last-viewed bookkeeping).
   virtual void opened(const CatalogSeries& series) { (void)series; }
   virtual std::string describe() const = 0;  // for the log: "study store /var/lib/focusdvr/store"

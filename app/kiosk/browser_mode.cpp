@@ -79,7 +79,7 @@ class ThumbnailWorker {
       std::vector<std::uint8_t> rgba(size_t(px_) * size_t(px_) * 4, 0);
       try {
         if (!renderer) renderer = make_renderer(Backend::Cpu);
-        Volume v = catalog_.load(s.uid);
+        Volume v = catalog_.load(s.uid, {}, LoadPurpose::Thumbnail);
         Scene scene = scene_for_series(s, v, preset_for_series(s));
         scene.quality.width = scene.quality.height = px_;
         scene.lens.aperture_mm = 0;

@@ -16,9 +16,11 @@ class StoreCatalog : public StudyCatalog {
     c.settle_s = o.settle_s;
     c.read_patient_identity = o.show_patient;
     store_ = store::StudyStore::open(c);
-    // Loads (seconds for a large series) go through a second handle, so the list can be read meanwhile: one
-    // handle serializes its calls, and the store is made for several handles at once (SQLite WAL).
+    // Loads (seconds for a large series) go through handles of their own, so the list can be read meanwhile: one
+    // handle serializes its calls, and the store is made for several handles at once (SQLite WAL). The viewer's
+    // open and the thumbnails each have one, so an open never waits behind a thumbnail's (low-priority) load.
     loader_ = store::StudyStore::open(c);
+    thumbnail_loader_ = store::StudyStore::open(c);
   }
 
   std::vector<CatalogStudy> studies() override {
@@ -46,12 +48,15 @@ class StoreCatalog : public StudyCatalog {
     return out;
   }
 
-  Volume load(const std::string& series_uid, const std::function<void(double)>& progress) override {
+  Volume load(const std::string& series_uid, const std::function<void(double)>& progress,
+              LoadPurpose purpose) override {
     LoadOptions o;
     o.series_uid = series_uid;
-    o.read_patient_identity = show_patient_;
-    std::lock_guard<std::mutex> lock(load_mutex_);
-    return loader_->load_series(series_uid, o, progress);
+    // A thumbnail shows no patient identity, and without it the store serves the parse kept from arrival.
+    o.read_patient_identity = show_patient_ && purpose == LoadPurpose::Open;
+    const bool open = purpose == LoadPurpose::Open;
+    std::lock_guard<std::mutex> lock(open ? open_mutex_ : thumbnail_mutex_);
+    return (open ? loader_ : thumbnail_loader_)->load_series(series_uid, o, progress);
   }
 
   void opened(const CatalogSeries& s) override {
@@ -64,8 +69,8 @@ class StoreCatalog : public StudyCatalog {
  private:
   std::string root_;
   bool show_patient_;
-  std::unique_ptr<store::StudyStore> store_, loader_;
-  std::mutex load_mutex_;  // the thumbnail thread and the kiosk's open take turns on the loader
+  std::unique_ptr<store::StudyStore> store_, loader_, thumbnail_loader_;
+  std::mutex open_mutex_, thumbnail_mutex_;  // one load at a time on each handle
 };
 
 }  // namespace
