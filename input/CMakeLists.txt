@@ -37,7 +37,6 @@ target_include_directories(focusdvr_input_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(focusdvr_input_core PUBLIC focusdvr_headers Threads::Threads)
 
 add_library(focusdvr_input STATIC
-  live/clock.cpp
   live/hidraw_device.cpp
   live/evdev_device.cpp
   live/gpiod_device.cpp

@@ -1,4 +1,5 @@
 #include "browser_mode.h"
+#include "platform/os/monotonic_clock.h"
 
 #include <GLES3/gl3.h>
 #include <imgui.h>
@@ -32,11 +33,7 @@ namespace fdvr {
 
 namespace {
 
-std::int64_t mono_ns() {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return std::int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
+std::int64_t mono_ns() { return monotonic_now_ns(); }
 
 // Renders series thumbnails in a background thread (lowest priority, CPU backend), one at a time, so the
 // kiosk's own frames keep the machine.

@@ -1,4 +1,5 @@
 #include "kiosk_app.h"
+#include "platform/os/monotonic_clock.h"
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -39,11 +40,7 @@ namespace fdvr {
 
 namespace {
 
-std::int64_t now_ns() {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return std::int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
+std::int64_t now_ns() { return monotonic_now_ns(); }
 
 // No scene configured: the first-run scene (first_run_scene.h), the phantom with depth of field on.
 Scene load_kiosk_scene(const std::string& path, const std::vector<std::string>& overrides) {

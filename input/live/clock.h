@@ -1,10 +1,4 @@
-// CLOCK_MONOTONIC in nanoseconds: the clock of every live event and of InputHub::poll.
+// The clock of every live event and of InputHub::poll: the kiosk's monotonic clock (platform/os).
 #pragma once
 
-#include <cstdint>
-
-namespace fdvr {
-
-std::int64_t monotonic_now_ns();
-
-}  // namespace fdvr
+#include "platform/os/monotonic_clock.h"

@@ -6,16 +6,13 @@
 #include <time.h>
 
 #include "display_backends.h"
+#include "platform/os/monotonic_clock.h"
 
 namespace fdvr {
 
 namespace {
 
-std::int64_t now_ns() {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return std::int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
+std::int64_t now_ns() { return monotonic_now_ns(); }
 
 int mods_of(int glfw_mods) {
   return (glfw_mods & GLFW_MOD_SHIFT ? keys::ModShift : 0) | (glfw_mods & GLFW_MOD_CONTROL ? keys::ModControl : 0) |
