@@ -4,6 +4,7 @@
 # Host-side pieces both backends use: volume helpers, TF baking, sampling tables, variant selection.
 add_library(focusdvr_kernels_common STATIC
   volume.cpp
+  host_buffer.cpp
   transfer_function.cpp
   sampling_tables.cpp
   variant.cpp

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "cpu_packet.h"
+#include "host_buffer.h"
 #include "raycast.h"
 
 namespace fdvr {
@@ -23,7 +24,7 @@ void Volume16::build(const Volume& v) {
   if (!(vhi > vlo)) vhi = vlo + 1.f;
   lo = vlo;
   scale = float(65535.0 / (double(vhi) - double(vlo)));
-  codes.assign(size_t(px * py * pz) + 2, 0);  // +2: a 32-bit load at the last code stays inside
+  resize_fresh<uint16_t>(codes, size_t(px * py * pz) + 2, 0);  // +2: a 32-bit load at the last code stays inside
   const float* src = v.voxels.data();
   const float s = scale, l = lo;
 #pragma omp parallel for schedule(static)

@@ -341,6 +341,14 @@ bool cuda_device_present(std::string* why) {
   return true;
 }
 
+bool cuda_memory_in_use(size_t* used_bytes, size_t* total_bytes) {
+  size_t free_bytes = 0, total = 0;
+  if (cudaMemGetInfo(&free_bytes, &total) != cudaSuccess) return false;
+  *used_bytes = total - free_bytes;
+  *total_bytes = total;
+  return true;
+}
+
 std::unique_ptr<Renderer> make_cuda_renderer(int sm_limit) { return std::make_unique<CudaRenderer>(sm_limit); }
 
 }  // namespace fdvr

@@ -27,6 +27,17 @@ bool cuda_backend_available(std::string* why) {
 #endif
 }
 
+bool gpu_memory_in_use(size_t* used_bytes, size_t* total_bytes) {
+#if FOCUSDVR_HAVE_CUDA
+  std::string why;
+  return cuda_device_present(&why) && cuda_memory_in_use(used_bytes, total_bytes);
+#else
+  (void)used_bytes;
+  (void)total_bytes;
+  return false;
+#endif
+}
+
 Image render_progressive(Renderer& r, RenderParams p, int frames) {
   for (int k = 0; k < frames; ++k) {
     p.frame = uint32_t(k);

@@ -2,6 +2,7 @@
 // variant for a frame's feature set.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <string>
 
@@ -56,6 +57,9 @@ struct RendererOptions {
 // Throws std::runtime_error naming the problem when the backend is not built or no device is present.
 std::unique_ptr<Renderer> make_renderer(Backend backend, const RendererOptions& options = {});
 bool cuda_backend_available(std::string* why = nullptr);
+// The GPU's memory in use by every context on it (total - free) and its total; false without CUDA or a device.
+// Measured, so a report can state what a feature really costs on the device.
+bool gpu_memory_in_use(size_t* used_bytes, size_t* total_bytes);
 
 // Renders frames 0..frames-1 and returns their mean (frame k of a still view = the mean of its first k).
 Image render_progressive(Renderer& r, RenderParams p, int frames);

@@ -2,7 +2,11 @@
 
 #include <limits>
 
+#include "host_buffer.h"
+
 namespace fdvr {
+
+void allocate_voxels(Volume& v, float fill) { resize_fresh(v.voxels, v.voxel_count(), fill); }
 
 std::size_t sanitize_voxels(Volume& v) {
   float lo = std::numeric_limits<float>::max();
@@ -41,7 +45,7 @@ Volume downsample(const Volume& v, int f) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) r.index_to_patient.A.m[i][j] *= float(f);
   r.index_to_patient.t = v.index_to_patient.point({c, c, c});
-  r.voxels.assign(r.voxel_count(), 0.f);
+  allocate_voxels(r);
   for (int k = 0; k < r.dims.z; ++k)
     for (int j = 0; j < r.dims.y; ++j)
       for (int i = 0; i < r.dims.x; ++i) {

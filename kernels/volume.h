@@ -39,6 +39,10 @@ struct Volume {
   }
 };
 
+// Sizes v.voxels to voxel_count() copies of fill, on huge pages where the system has them (host_buffer.h): every
+// loader allocates a volume through this.
+void allocate_voxels(Volume& v, float fill = 0.f);
+
 // Replaces NaN and +-Inf voxels (by the lowest finite value, i.e. "air") and returns how many there were.
 std::size_t sanitize_voxels(Volume& v);
 

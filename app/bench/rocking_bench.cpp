@@ -31,6 +31,8 @@ std::vector<RockingBenchRecord> run_rocking_bench(const BenchOptions& o, int pos
   for (const std::string& name : o.scenes)
     for (const std::string& backend : o.backends) {
       if (backend == "cuda" && !cuda_backend_available()) continue;
+      size_t used_before = 0, used_after = 0, gpu_total = 0;
+      const bool measured = backend == "cuda" && gpu_memory_in_use(&used_before, &gpu_total);
       std::unique_ptr<Renderer> r = make_renderer(backend == "cuda" ? Backend::Cuda : Backend::Cpu);
       Scene base = load_bench_scene(name, o);
       Volume v = load_scene_volume(base);
@@ -95,6 +97,11 @@ std::vector<RockingBenchRecord> run_rocking_bench(const BenchOptions& o, int pos
           for (size_t i = 0; i < a.size(); ++i) sq += (double(a[i]) - b[i]) * (double(a[i]) - b[i]), n += 1.0;
         }
         rec.pose_rms_step = n > 0 ? std::sqrt(sq / n) : 0.0;
+        if (measured && gpu_memory_in_use(&used_after, &gpu_total)) {
+          rec.gpu_used_before_bytes = double(used_before);
+          rec.gpu_used_after_bytes = double(used_after);
+          rec.gpu_total_bytes = double(gpu_total);
+        }
         out.push_back(rec);
       }
     }
@@ -120,7 +127,10 @@ std::string write_rocking_report(const std::vector<RockingBenchRecord>& records,
                             {"convert_ms_per_pose", r.convert_ms},
                             {"cache_bytes_host", r.cache_bytes},
                             {"gpu_frame_bytes", r.gpu_frame_bytes},
-                            {"pose_rms_step_8bit", r.pose_rms_step}});
+                            {"pose_rms_step_8bit", r.pose_rms_step},
+                            {"gpu_used_before_renderer_bytes", r.gpu_used_before_bytes},
+                            {"gpu_used_after_fill_bytes", r.gpu_used_after_bytes},
+                            {"gpu_total_bytes", r.gpu_total_bytes}});
   std::filesystem::create_directories(out_dir);
   const std::string path = out_dir + "/rocking.json";
   std::ofstream f(path);

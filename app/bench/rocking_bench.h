@@ -4,7 +4,8 @@
 // converts each converged pose to the RGBA8 frame the kiosk keeps. It reports the time per converged pose,
 // the time to fill the cache, and the memory: K * width * height * 4 bytes of host memory (the kiosk keeps the
 // frames there; the GPU holds only its usual accumulation buffer, width * height * 16 bytes (float4), and the
-// presenter's texture). Written to OUT/rocking.json.
+// presenter's texture). On CUDA the device memory in use is also measured before and after. Written to
+// OUT/rocking.json.
 #pragma once
 
 #include <string>
@@ -23,6 +24,9 @@ struct RockingBenchRecord {
   double cache_bytes = 0.0;           // K * width * height * 4 (host)
   double gpu_frame_bytes = 0.0;       // the renderer's accumulation buffer (float4), on the device for CUDA
   double pose_rms_step = 0.0;         // RMS difference of neighbouring poses (8-bit), so the poses really move
+  // Measured on CUDA (cudaMemGetInfo, the whole device): before the renderer exists (the CUDA context only),
+  // and after the cache is filled (volume, brick maps, tables, accumulation buffer); -1 on the CPU.
+  double gpu_used_before_bytes = -1.0, gpu_used_after_bytes = -1.0, gpu_total_bytes = -1.0;
 };
 
 std::vector<RockingBenchRecord> run_rocking_bench(const BenchOptions& o, int poses, int frames_per_pose,

@@ -65,7 +65,7 @@ Volume grid(int nx, int ny, int nz, const std::string& name, const std::string& 
   float sp = kPhantomExtentMm / float(std::max(nx, std::max(ny, nz)));
   v.index_to_patient.A = Mat3{{{sp, 0, 0}, {0, sp, 0}, {0, 0, sp}}};
   v.index_to_patient.t = {-0.5f * sp * float(nx - 1), -0.5f * sp * float(ny - 1), -0.5f * sp * float(nz - 1)};
-  v.voxels.assign(v.voxel_count(), 0.f);
+  allocate_voxels(v);
   return v;
 }
 

@@ -108,7 +108,7 @@ Volume stack_to_volume(DicomStack& stack, std::size_t max_bytes) {
     set_column(vol.index_to_patient, 2, step);
     vol.index_to_patient.t = {float(s[0].position[0]), float(s[0].position[1]), float(s[0].position[2])};
     vol.dims = {cols, rows, static_cast<int>(s.size())};
-    vol.voxels.resize(vol.voxel_count());
+    allocate_voxels(vol);
     for (std::size_t k = 0; k < s.size(); ++k) std::copy(s[k].values.begin(), s[k].values.end(),
                                                          vol.voxels.begin() + k * plane);
     return vol;
@@ -143,7 +143,7 @@ Volume stack_to_volume(DicomStack& stack, std::size_t max_bytes) {
   set_column(vol.index_to_patient, 2, {n[0] * step, n[1] * step, n[2] * step});
   Point3d origin = add_scaled(add_scaled(s[0].position, u, i0 * du), v, j0 * dv);
   vol.index_to_patient.t = {float(origin[0]), float(origin[1]), float(origin[2])};
-  vol.voxels.assign(vol.voxel_count(), fill);
+  allocate_voxels(vol, fill);
 
   const int nx = vol.dims.x, ny = vol.dims.y;
 #pragma omp parallel for schedule(dynamic, 1)

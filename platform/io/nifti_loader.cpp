@@ -15,6 +15,7 @@
 
 #include <nifti1_io.h>
 
+#include "kernels/host_buffer.h"
 #include "platform/io/value_mapping.h"
 
 namespace fdvr {
@@ -41,7 +42,7 @@ int supported_bytes_per_voxel(int datatype) {
 template <typename T>
 void convert(const void* data, std::size_t n, const ValueMapping& m, std::vector<float>& out) {
   const T* p = static_cast<const T*>(data);
-  out.resize(n);
+  resize_fresh(out, n, 0.f);
   for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<float>(m.slope * static_cast<double>(p[i]) + m.intercept);
 }
 

@@ -86,7 +86,7 @@ Volume read_volume_cache(const std::string& path, const std::function<void(doubl
   if (v.modality == "-") v.modality.clear();
   if (v.dims.x < 1 || v.dims.y < 1 || v.dims.z < 1 || v.dims.x > 16384 || v.dims.y > 16384 || v.dims.z > 16384)
     fail("has invalid dimensions");
-  v.voxels.resize(v.voxel_count());
+  allocate_voxels(v);
   if (encoding == "int16") {
     // In chunks: no second whole-volume buffer to allocate and fault in.
     std::vector<std::int16_t> s(std::size_t(1) << 21);

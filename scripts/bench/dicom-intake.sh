@@ -4,6 +4,8 @@
 # Prints: first C-STORE -> last acknowledgement, -> ready (settle time), -> parsed once (the store's cache),
 # open -> first frame (through that parse, and through the loader on the files), and dcm2niix on the same files.
 #   scripts/bench/dicom-intake.sh [N] [build-dir]
+# With BASE_BUILD set (the build folder of an earlier commit), that build's open is run on the same store,
+# alternating with this one's, for a same-run before/after.
 set -euo pipefail
 N=${1:-500}
 BUILD=${2:-build}
@@ -38,6 +40,14 @@ t2=$(grep -m1 "series $SERIES ready" "$TMP/listen.log" | sed -E 's/^\[([^]]+)\].
 # Twice: the first run reads files the page cache may not hold, the second finds them there (both reported).
 OPEN=$("$BUILD/app/bench/focusdvr-bench-intake" --store "$TMP/store" --series "$SERIES" 2>/dev/null)
 OPEN_WARM=$("$BUILD/app/bench/focusdvr-bench-intake" --store "$TMP/store" --series "$SERIES" 2>/dev/null)
+if [ -n "${BASE_BUILD:-}" ]; then
+  for round in 1 2 3; do
+    echo "round $round, base ($BASE_BUILD):"
+    "$BASE_BUILD/app/bench/focusdvr-bench-intake" --store "$TMP/store" --series "$SERIES" 2>/dev/null
+    echo "round $round, this build:"
+    "$BUILD/app/bench/focusdvr-bench-intake" --store "$TMP/store" --series "$SERIES" 2>/dev/null
+  done
+fi
 FOLDER=$(dirname "$(ls "$TMP"/store/studies/*/"$SERIES"/*.dcm | head -1)")
 mkdir -p "$TMP/nii"
 d0=$(now); dcm2niix -z n -o "$TMP/nii" -f ref "$FOLDER" > /dev/null; d1=$(now)

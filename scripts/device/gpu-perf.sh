@@ -10,7 +10,8 @@
 # Usage (source tree in SRC, default .; scans in DATA, default .device-data; header-only deps in .deps):
 #   SRC=.gpu-tree bash .gpu-tree/scripts/device/gpu-perf.sh [full|quick|mini]
 # (quick: 3 repeats, no CPU suite; mini: the smallest report naming every target, for a short device call;
-#  micro: only the bench, the two 1080p frame-time targets, the ceiling and the proxy)
+#  micro: the CPU-vs-CUDA tests, the two 1080p frame-time targets, the ceiling, the proxy and the K = 16 rocking
+#  cache)
 # Everything lands in $OUT (8 files at most): perf.log, build.log, registers.txt and one tarball per report.
 set -uo pipefail
 OUT=${OUT:-out-perf}
@@ -35,7 +36,6 @@ cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFOCUSDVR_CUDA=
   -DFOCUSDVR_GTEST_SOURCE_DIR="$root/.deps/googletest" -DFOCUSDVR_SHARED_DATA="$data" >/tmp/gpu-perf-configure.log 2>&1 \
   || { tail -40 /tmp/gpu-perf-configure.log; exit 1; }
 targets="focusdvr-bench test_gpu_agreement"
-[ "$mode" = micro ] && targets="focusdvr-bench"
 [ "$mode" = full ] && targets="$targets test_renderer"
 # shellcheck disable=SC2086
 # The baseline (the code before these changes, BASE_SRC) builds beside it, for a same-run before/after.
@@ -53,10 +53,8 @@ cmake --build "$build" --target $targets -j"$(nproc)" >"$OUT/build.log" 2>&1 \
 grep -E "Compiling entry|Used [0-9]+ registers" "$OUT/build.log" \
   | sed -E 's/.*Compiling entry function .([A-Za-z0-9_]+).*/\1/; s/.*Used ([0-9]+) registers.*/\1 registers/' \
   | paste - - | sort -u > "$OUT/registers.txt"
-if [ "$mode" != micro ]; then
-  step "CPU vs CUDA"
-  "$build/tests/kernels/test_gpu_agreement" 2>&1 | grep -vE '^\[ *(RUN|OK) '
-fi
+step "CPU vs CUDA"
+"$build/tests/kernels/test_gpu_agreement" 2>&1 | grep -vE '^\[ *(RUN|OK) '
 bench="$build/app/bench/focusdvr-bench"
 rep=$OUT/reports
 mkdir -p "$rep"
@@ -69,8 +67,12 @@ if [ "$mode" = micro ]; then
   "$bench" --data "$data" --backends cuda,cuda-sm16 --scenes ct-angio-avm,phantom-large --sizes 1920x1080 \
     --methods full-focus,stochastic,full-pipeline --repeats 3 --texture-ceiling 256,512 --out "$rep/micro" 2>&1 \
     | grep -vE "^scene "
+  step "micro: rocking cache, K = 16 at 1080p"
+  "$bench" --data "$data" --backends cuda --scenes ct-angio-avm --sizes 1920x1080 --rocking 16 --out "$rep/micro/rocking" \
+    2>&1 | grep -vE "^rocking .*pose"
   tar -C "$rep" -czf "$OUT/report-micro.tgz" micro
   grep -E "^\| [a-z]" "$rep/micro/report.md" | cut -c1-200
+  cat "$rep/micro/rocking/rocking.json" | grep -vE '^ +[0-9.]+,?$'
   echo "done in $(($(date +%s) - t0)) s"
   exit 0
 fi
