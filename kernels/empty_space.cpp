@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 namespace fdvr {
 
@@ -11,28 +13,48 @@ void EmptySpaceMap::build_minmax(const Volume& v, float slack) {
   bricks_ = {(v.dims.x + kBrickSize - 1) / kBrickSize, (v.dims.y + kBrickSize - 1) / kBrickSize,
              (v.dims.z + kBrickSize - 1) / kBrickSize};
   const size_t n = size_t(bricks_.x) * size_t(bricks_.y) * size_t(bricks_.z);
-  lo_.assign(n, 0.f);
-  hi_.assign(n, 0.f);
-#pragma omp parallel for schedule(dynamic, 1)
-  for (int bz = 0; bz < bricks_.z; ++bz)
-    for (int by = 0; by < bricks_.y; ++by)
-      for (int bx = 0; bx < bricks_.x; ++bx) {
-        // The brick's voxels plus a one-voxel apron: trilinear samples inside the brick read those.
-        int i0 = std::max(0, bx * kBrickSize - 1), i1 = std::min(v.dims.x - 1, (bx + 1) * kBrickSize);
-        int j0 = std::max(0, by * kBrickSize - 1), j1 = std::min(v.dims.y - 1, (by + 1) * kBrickSize);
-        int k0 = std::max(0, bz * kBrickSize - 1), k1 = std::min(v.dims.z - 1, (bz + 1) * kBrickSize);
-        float lo = v.at(i0, j0, k0), hi = lo;
-        for (int k = k0; k <= k1; ++k)
-          for (int j = j0; j <= j1; ++j)
-            for (int i = i0; i <= i1; ++i) {
-              float x = v.at(i, j, k);
-              lo = std::min(lo, x);
-              hi = std::max(hi, x);
+  lo_.assign(n, std::numeric_limits<float>::max());
+  hi_.assign(n, std::numeric_limits<float>::lowest());
+  // Brick (bx, by, bz) covers its voxels plus a one-voxel apron (trilinear samples inside the brick read those):
+  // i in [bx * B - 1, (bx + 1) * B], clamped to the volume, and the same along j and k. The volume is read row by
+  // row, in memory order, and each row's range per brick column is folded into every brick whose (apron-widened)
+  // j and k ranges hold that row: a brick-by-brick walk jumped a plane ahead every 10 values and took 0.55 s for a
+  // 512x512x500 volume on two cores. One z-slab of bricks per task, so no two tasks write the same brick.
+  const int nx = v.dims.x, ny = v.dims.y, nz = v.dims.z, bxn = bricks_.x, byn = bricks_.y;
+#pragma omp parallel
+  {
+    std::vector<float> row_lo(static_cast<size_t>(bxn)), row_hi(static_cast<size_t>(bxn));
+#pragma omp for schedule(dynamic, 1)
+    for (int bz = 0; bz < bricks_.z; ++bz) {
+      const int k0 = std::max(0, bz * kBrickSize - 1), k1 = std::min(nz - 1, (bz + 1) * kBrickSize);
+      float* slab_lo = lo_.data() + size_t(bz) * size_t(byn) * size_t(bxn);
+      float* slab_hi = hi_.data() + size_t(bz) * size_t(byn) * size_t(bxn);
+      for (int k = k0; k <= k1; ++k)
+        for (int j = 0; j < ny; ++j) {
+          const float* row = v.voxels.data() + v.index(0, j, k);
+          for (int bx = 0; bx < bxn; ++bx) {
+            const int i0 = std::max(0, bx * kBrickSize - 1), i1 = std::min(nx - 1, (bx + 1) * kBrickSize);
+            float lo = row[i0], hi = row[i0];
+            for (int i = i0 + 1; i <= i1; ++i) lo = std::min(lo, row[i]), hi = std::max(hi, row[i]);
+            row_lo[size_t(bx)] = lo;
+            row_hi[size_t(bx)] = hi;
+          }
+          // Row j lies in brick j / B, in the brick below when it is that brick's upper apron (j % B == 0), and in
+          // the brick above when it is that brick's lower apron (j % B == B - 1).
+          const int home = j / kBrickSize;
+          for (int by = std::max(0, home - (j % kBrickSize == 0 ? 1 : 0));
+               by <= std::min(byn - 1, home + (j % kBrickSize == kBrickSize - 1 ? 1 : 0)); ++by) {
+            float* blo = slab_lo + size_t(by) * size_t(bxn);
+            float* bhi = slab_hi + size_t(by) * size_t(bxn);
+            for (int bx = 0; bx < bxn; ++bx) {
+              blo[bx] = std::min(blo[bx], row_lo[size_t(bx)]);
+              bhi[bx] = std::max(bhi[bx], row_hi[size_t(bx)]);
             }
-        size_t b = (size_t(bz) * size_t(bricks_.y) + size_t(by)) * size_t(bricks_.x) + size_t(bx);
-        lo_[b] = lo - slack;
-        hi_[b] = hi + slack;
-      }
+          }
+        }
+    }
+  }
+  for (size_t b = 0; b < n; ++b) lo_[b] -= slack, hi_[b] += slack;
 }
 
 double EmptySpaceMap::build_occupancy(const TransferTable& t) {

@@ -83,6 +83,9 @@ class EmptySpaceMap {
   double last_build_ms() const { return last_build_ms_; }
   const std::vector<uint8_t>& distances() const { return distance_; }
   Int3 bricks() const { return bricks_; }
+  // Each brick's value range (apron included, slack applied), brick x fastest: what build_minmax found.
+  const std::vector<float>& brick_min() const { return lo_; }
+  const std::vector<float>& brick_max() const { return hi_; }
   double occupied_fraction() const;
   // The visible box (brick-aligned, index space, cell-centred bounds) of the undilated occupancy.
   Vec3 visible_lo() const { return visible_lo_; }

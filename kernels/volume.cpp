@@ -25,13 +25,18 @@ std::size_t sanitize_voxels(Volume& v) {
 }
 
 void value_range(const Volume& v, float& lo, float& hi) {
-  lo = std::numeric_limits<float>::max();
-  hi = std::numeric_limits<float>::lowest();
-  for (float x : v.voxels) {
-    if (!std::isfinite(x)) continue;
-    lo = x < lo ? x : lo;
-    hi = x > hi ? x : hi;
+  float l = std::numeric_limits<float>::max(), h = std::numeric_limits<float>::lowest();
+  const float* x = v.voxels.data();
+  const long long n = static_cast<long long>(v.voxels.size());
+  // Every open and every TF bake reads the whole volume here (134 M values for a 500-slice series): in parallel.
+#pragma omp parallel for reduction(min : l) reduction(max : h) schedule(static)
+  for (long long i = 0; i < n; ++i) {
+    if (!std::isfinite(x[i])) continue;
+    l = x[i] < l ? x[i] : l;
+    h = x[i] > h ? x[i] : h;
   }
+  lo = l;
+  hi = h;
   if (lo > hi) lo = hi = 0.f;
 }
 

@@ -1,9 +1,11 @@
 // Design section 1: the full-focus ray caster against closed forms, and its invariants.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
+#include "kernels/empty_space.h"
 #include "kernels/raycast.h"
 #include "render_helpers.h"
 
@@ -145,6 +147,34 @@ TEST(KernelPoints, LieOnTheNeighbourPixelRaysAndReflectThroughTheSamplePoint) {
 
 namespace fdvr {
 namespace {
+
+TEST(EmptySpaceSkipping, BrickRangesAreTheMinAndMaxOverEachBrickAndItsApron) {
+  // Dims that are not multiples of the brick size, and values that differ at every voxel, so a brick that misses
+  // one apron row or column (or reads one too many) shows.
+  Volume v;
+  v.dims = {37, 29, 21};
+  allocate_voxels(v);
+  uint32_t h = 12345u;
+  for (float& x : v.voxels) h = h * 1664525u + 1013904223u, x = float(h >> 8) / float(1 << 24) * 2000.f - 1000.f;
+  EmptySpaceMap map;
+  map.build_minmax(v, 0.25f);
+  const Int3 b = map.bricks();
+  ASSERT_EQ(b.x, 5);
+  ASSERT_EQ(b.y, 4);
+  ASSERT_EQ(b.z, 3);
+  for (int bz = 0; bz < b.z; ++bz)
+    for (int by = 0; by < b.y; ++by)
+      for (int bx = 0; bx < b.x; ++bx) {
+        float lo = 1e30f, hi = -1e30f;
+        for (int k = std::max(0, bz * kBrickSize - 1); k <= std::min(v.dims.z - 1, (bz + 1) * kBrickSize); ++k)
+          for (int j = std::max(0, by * kBrickSize - 1); j <= std::min(v.dims.y - 1, (by + 1) * kBrickSize); ++j)
+            for (int i = std::max(0, bx * kBrickSize - 1); i <= std::min(v.dims.x - 1, (bx + 1) * kBrickSize); ++i)
+              lo = std::min(lo, v.at(i, j, k)), hi = std::max(hi, v.at(i, j, k));
+        const size_t at = (size_t(bz) * size_t(b.y) + size_t(by)) * size_t(b.x) + size_t(bx);
+        EXPECT_EQ(map.brick_min()[at], lo - 0.25f) << bx << " " << by << " " << bz;
+        EXPECT_EQ(map.brick_max()[at], hi + 0.25f) << bx << " " << by << " " << bz;
+      }
+}
 
 TEST(EmptySpaceSkipping, NeverChangesADeterministicImage) {
   // Every skipped sample has opacity exactly 0, so full focus and the full kernel are bit-identical with and without
