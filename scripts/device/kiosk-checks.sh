@@ -14,7 +14,8 @@
 #   bash scripts/device/kiosk-checks.sh
 # Environment (defaults for the device): KIOSK_BACKEND=cuda KIOSK_SIZE=1920x1080 KIOSK_CUDA_ARCH=90
 # KIOSK_EGL_PLATFORM=device KIOSK_JOBS=$(nproc) KIOSK_BUILD=build-kiosk-dev KIOSK_TESTS=1 (build and run
-# test_kiosk's present and script tests when time allows); KIOSK_CMAKE_EXTRA adds configure arguments.
+# test_kiosk's present and script tests when time allows); KIOSK_CMAKE_EXTRA adds configure arguments;
+# KIOSK_RUNS=rocking builds and runs only the rocking cache at 1080p on the CT scan (K = 16, GPU memory sampled).
 set -uo pipefail
 OUT=${OUT:-out-kiosk}
 mkdir -p "$OUT"
@@ -96,6 +97,42 @@ run() {
   echo "   exit $rc"
   runs+=("$name")
 }
+
+# Rocking (motion parallax at full quality): K = 16 poses, each converged over 16 frames, then played back. The
+# state dump's "rocking" object has the cache's bytes and the playback's present_ms; nvidia-smi samples the GPU's
+# memory in use every 250 ms meanwhile (the maximum is reported, beside the same run without rocking).
+rock_runs() {
+  local scene_args=("$@") name
+  cat >"$work/rocking.toml" <<EOT
+[render]
+refine_frames = 16
+[rocking]
+poses = 16
+period_s = 2.0
+EOT
+  echo "0 camera.rock trigger" >"$work/rock.script"
+  for name in still rock; do
+    local args=(--max-frames 640)
+    [ "$name" = rock ] && args+=(--script "$work/rock.script")
+    mkdir -p "$work/$name-$size"
+    nvidia-smi --query-gpu=memory.used --format=csv,noheader,nounits -lms 250 >"$work/$name-$size/gpu-memory-mib.txt" 2>/dev/null &
+    local smi=$!
+    run "$name-$size" upload "$work/rocking.toml" "${scene_args[@]}" "${args[@]}"
+    kill "$smi" 2>/dev/null
+    echo "   GPU memory in use, max over the run: $(sort -n "$work/$name-$size/gpu-memory-mib.txt" | tail -1) MiB"
+  done
+  python3 -c 'import json,sys; r=json.load(open(sys.argv[1]))["rocking"]; print("   rocking:", json.dumps(r))' \
+    "$work/rock-$size/state.json" 2>/dev/null || echo "   (no rocking state)"
+}
+if [ "${KIOSK_RUNS:-all}" = rocking ]; then
+  avm="$root/.device-data/nifti/ct-angio-avm.nii.gz"
+  step "rocking, $size, the CT angiography scan, full pipeline"
+  rock_runs --scene config/scenes/ct-angio-avm.toml --set volume.source="$avm" --set lens.aperture_mm=20 \
+    --set lens.half_range_mm=8 --set effects.tfbb=true --set effects.fbcc=gradient-red-blue
+  tar -C "$work" -czf "$OUT/kiosk-results.tgz" .
+  echo "done in $(elapsed) s"
+  exit 0
+fi
 
 step "frame time, $size, full pipeline, still view (200 frames each)"
 run time-zero-copy zero-copy "$work/timing.toml" "${pipeline[@]}" --max-frames 200
