@@ -340,7 +340,9 @@ TEST(DicomScp, FullDiskAnswersOutOfResourcesAndKeepsWhatWasStored) {
   auto s = store::StudyStore::open(store_config(root + "/store"));
   EXPECT_EQ(s->series_by_uid(series_uid())->instance_count, stored);
   for (auto& e : fs::recursive_directory_iterator(root + "/store/studies"))
-    if (e.is_regular_file()) EXPECT_EQ(test::read_slice(e.path().string()).hu.size(), 512u * 512u) << e.path();
+    if (e.is_regular_file()) {
+      EXPECT_EQ(test::read_slice(e.path().string()).hu.size(), 512u * 512u) << e.path();
+    }
   EXPECT_TRUE(fs::is_empty(root + "/store/incoming"));
 }
 

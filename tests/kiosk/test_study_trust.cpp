@@ -10,7 +10,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <map>
 #include <thread>
 
 #include <filesystem>
@@ -65,12 +64,6 @@ std::vector<std::string> study_args(const std::string& dir, const std::string& s
 #define SKIP_WITHOUT_EGL(rc, log)                                                  \
   if ((rc) == 1 && read_file(log).find("headless display:") != std::string::npos) \
     GTEST_SKIP() << "no headless EGL here (Mesa surfaceless or device platform): " << read_file(log);
-
-std::map<std::string, study::TrialRecord> by_case(const std::vector<study::TrialRecord>& trials) {
-  std::map<std::string, study::TrialRecord> m;
-  for (const auto& t : trials) m[t.case_id] = t;
-  return m;
-}
 
 // Point 1 of the study's data: a double-click (two presses 120 ms apart, at one place) on "Show image" and
 // then on "Yes", at several places along the button row. Whatever each place means on the first screen,
