@@ -147,10 +147,8 @@ class CudaRenderer final : public Renderer {
     if (!(hi > lo)) hi = lo + 1.f;
     sampler_.v0 = lo;
     sampler_.range = hi - lo;
-    std::vector<uint16_t> q(v.voxel_count());
-    const float to_q = 65535.f / (hi - lo);
-    for (size_t i = 0; i < q.size(); ++i)
-      q[i] = uint16_t(clampf((v.voxels[i] - lo) * to_q + 0.5f, 0.f, 65535.f));
+    std::vector<uint16_t> q;
+    quantize_u16(v, lo, hi, q);
     cudaChannelFormatDesc desc = cudaCreateChannelDesc<uint16_t>();
     cudaExtent ext = make_cudaExtent(size_t(v.dims.x), size_t(v.dims.y), size_t(v.dims.z));
     check(cudaMalloc3DArray(&array_, &desc, ext), "cudaMalloc3DArray (volume larger than GPU memory?)");

@@ -8,6 +8,16 @@ namespace fdvr {
 
 void allocate_voxels(Volume& v, float fill) { resize_fresh(v.voxels, v.voxel_count(), fill); }
 
+void quantize_u16(const Volume& v, float lo, float hi, std::vector<uint16_t>& out) {
+  const float to_q = 65535.f / (hi - lo);
+  resize_fresh<uint16_t>(out, v.voxels.size(), 0);
+  const float* in = v.voxels.data();
+  uint16_t* q = out.data();
+  const long long n = static_cast<long long>(out.size());
+#pragma omp parallel for schedule(static)
+  for (long long i = 0; i < n; ++i) q[i] = uint16_t(clampf((in[i] - lo) * to_q + 0.5f, 0.f, 65535.f));
+}
+
 std::size_t sanitize_voxels(Volume& v) {
   float lo = std::numeric_limits<float>::max();
   std::size_t bad = 0;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,11 @@ struct Volume {
 // Sizes v.voxels to voxel_count() copies of fill, on huge pages where the system has them (host_buffer.h): every
 // loader allocates a volume through this.
 void allocate_voxels(Volume& v, float fill = 0.f);
+
+// The voxels as 16-bit codes over [lo, hi]: code = round((value - lo) * 65535 / (hi - lo)), clamped; voxel order
+// unchanged. What the GPU's texture holds (read back normalized, value = lo + code / 65535 * (hi - lo)). In
+// parallel and on huge pages: it runs at every volume upload.
+void quantize_u16(const Volume& v, float lo, float hi, std::vector<uint16_t>& out);
 
 // Replaces NaN and +-Inf voxels (by the lowest finite value, i.e. "air") and returns how many there were.
 std::size_t sanitize_voxels(Volume& v);

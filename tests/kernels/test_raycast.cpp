@@ -233,5 +233,24 @@ TEST(Downsample, BoxAveragesAndKeepsTheGeometry) {
   EXPECT_NEAR(length(a - b), 0.f, 1e-5f);
 }
 
+TEST(Quantize, SixteenBitCodesAreWithinHalfAQuantumAndSpanTheRange) {
+  // The GPU's texture holds these codes; read back normalized they must give each voxel within half a quantum,
+  // with the range's ends at codes 0 and 65535 exactly (the empty-space bricks' slack assumes both).
+  Volume v;
+  v.dims = {101, 7, 3};
+  allocate_voxels(v);
+  for (size_t i = 0; i < v.voxels.size(); ++i) v.voxels[i] = -1024.f + 4095.f * float(std::sin(0.37 * double(i)) * 0.5 + 0.5);
+  v.voxels[5] = -1024.f;
+  v.voxels[17] = 3071.f;
+  std::vector<uint16_t> q;
+  quantize_u16(v, -1024.f, 3071.f, q);
+  ASSERT_EQ(q.size(), v.voxels.size());
+  EXPECT_EQ(q[5], 0);
+  EXPECT_EQ(q[17], 65535);
+  const double quantum = 4095.0 / 65535.0;
+  for (size_t i = 0; i < q.size(); ++i)
+    ASSERT_NEAR(-1024.0 + double(q[i]) * quantum, double(v.voxels[i]), 0.5 * quantum + 1e-4) << i;
+}
+
 }  // namespace
 }  // namespace fdvr
