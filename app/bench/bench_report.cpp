@@ -134,6 +134,7 @@ std::string report_json(const BenchReport& r) {
                       {"stochastic_over_full_kernel", q.stochastic_over_full_kernel},
                       {"full_pipeline_ms", q.full_pipeline_ms},
                       {"full_kernel_fetches_per_step", q.full_kernel_fetches_per_step},
+                      {"full_kernel_points_per_step", q.full_kernel_points_per_step},
                       {"full_pipeline_share_of_dof", q.full_pipeline_share_of_dof}});
   j["ratios"] = ratios;
   nlohmann::json oh = nlohmann::json::array();
@@ -179,10 +180,11 @@ std::string report_markdown(const BenchReport& r) {
   if (!r.ratios.empty()) {
     s << "\n## The thesis's ratios\n\nDoF share = full-focus ms / stochastic ms (thesis: 40-75%, 50.1% on 256^3); "
          "speed-up = full-kernel ms / stochastic ms (thesis: 268x); pipeline share = stochastic ms / full-pipeline "
-         "(DoF + TFBB + FBCC) ms (thesis: 60-75%). Full-kernel fetches per step: its counted volume fetches over its "
-         "steps, i.e. the mean n^2 over the steps (n = 1 steps count 1; thesis scene about 535).\n\n";
-    s << "| scene | backend | image | rendered | full focus ms | stochastic ms | full kernel ms | DoF share % | stochastic / full kernel | pipeline share % | full-kernel fetches/step |\n";
-    s << "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
+         "(DoF + TFBB + FBCC) ms (thesis: 60-75%). Full-kernel points per step: its kernel points over its steps, "
+         "the mean n^2 of its work (n = 1 steps count 0; thesis scene about 535); fetches per step: the texture "
+         "fetches it really made, fewer where skipping leaves out points in empty bricks.\n\n";
+    s << "| scene | backend | image | rendered | full focus ms | stochastic ms | full kernel ms | DoF share % | stochastic / full kernel | pipeline share % | full-kernel points/step | fetches/step |\n";
+    s << "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     for (const RatioRecord& q : r.ratios)
       s << "| " << q.scene << " | " << q.backend << " | " << size_text(q.image) << " | " << size_text(q.rendered)
         << " | " << (q.full_focus_ms > 0 ? fmt(q.full_focus_ms, 2) : "") << " | " << fmt(q.stochastic_ms, 2) << " | "
@@ -190,6 +192,7 @@ std::string report_markdown(const BenchReport& r) {
         << " | " << (q.dof_share_of_full_focus > 0 ? fmt(100.0 * q.dof_share_of_full_focus, 1) : "") << " | "
         << (q.stochastic_over_full_kernel > 0 ? fmt(q.stochastic_over_full_kernel, 1) + "x" : "") << " | "
         << (q.full_pipeline_share_of_dof > 0 ? fmt(100.0 * q.full_pipeline_share_of_dof, 1) : "") << " | "
+        << (q.full_kernel_points_per_step > 0 ? fmt(q.full_kernel_points_per_step, 1) : "") << " | "
         << (q.full_kernel_fetches_per_step > 0 ? fmt(q.full_kernel_fetches_per_step, 1) : "") << " |\n";
   }
   if (!r.texture_ceiling.empty()) {

@@ -331,6 +331,8 @@ BenchReport run_bench(const BenchOptions& o) {
             ratio.full_kernel_ms = c.ms_median;
             if (c.steps > 0 && c.volume_fetches > 0)
               ratio.full_kernel_fetches_per_step = double(c.volume_fetches) / double(c.steps);
+            if (c.steps > 0 && c.kernel_fetches > 0)
+              ratio.full_kernel_points_per_step = double(c.kernel_fetches) / double(c.steps);
           }
           if (c.method == "full-pipeline") ratio.full_pipeline_ms = c.ms_median;
           report.cells.push_back(c);

@@ -40,7 +40,7 @@ struct CellRecord {
   double ms_median = 0, ms_min = 0;
   uint64_t steps = 0;      // ray steps of one frame
   std::string steps_source;  // render-stats | cpu-render-stats | fetch-only
-  uint64_t volume_fetches = 0, kernel_fetches = 0;  // CPU only (0 elsewhere)
+  uint64_t volume_fetches = 0, kernel_fetches = 0;  // counted by the method itself (CPU, or the GPU's counting twin)
   double samples_per_s = 0, fraction_of_ceiling = 0;
   bool has_error = false;
   double psnr_db = 0, ssim = 0, rmse = 0;
@@ -54,7 +54,10 @@ struct RatioRecord {
   double dof_share_of_full_focus = 0;     // full-focus ms / stochastic ms (= DoF fps / full-focus fps)
   double stochastic_over_full_kernel = 0; // full-kernel ms / stochastic ms
   double full_pipeline_share_of_dof = 0;  // stochastic ms / full-pipeline ms (thesis: 60-75%)
-  double full_kernel_fetches_per_step = 0;  // counted fetches / steps of the full kernel: the mean n^2 (n = 1 -> 1)
+  double full_kernel_fetches_per_step = 0;  // counted texture fetches / steps of the full kernel (skipping lowers it)
+  // Kernel points / steps of the full kernel: the mean n^2 of its work, counted before any point is skipped
+  // (n = 1 steps count 0, their centre fetch is in the fetches above).
+  double full_kernel_points_per_step = 0;
 };
 
 struct OverheadRecord {

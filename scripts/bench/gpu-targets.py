@@ -51,8 +51,10 @@ def main():
             if v <= 0:
                 continue
             extra = ""
-            if q.get("full_kernel_fetches_per_step", 0) > 0:
-                extra = ", mean n^2 %.0f" % q["full_kernel_fetches_per_step"]
+            if q.get("full_kernel_points_per_step", 0) > 0:
+                extra = ", mean n^2 %.0f" % q["full_kernel_points_per_step"]
+            elif q.get("full_kernel_fetches_per_step", 0) > 0:
+                extra = ", full-kernel fetches/step %.0f" % q["full_kernel_fetches_per_step"]
             row(rows, target, "%s %s %s" % (q["scene"], q["backend"], size(q["image"])), fmt(v) + extra,
                 goal, better(v), device)
 

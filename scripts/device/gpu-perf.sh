@@ -8,8 +8,9 @@
 #   skip-off/   scenes x {full focus, stochastic, stochastic-coherent, full kernel}, skipping off (the thesis's
 #               comparison), 512^2 and 1080p
 #   skip-on/    the same with empty-space skipping on, plus the full pipeline and the 512^3 phantom
-#   n30/        n = 30 over the whole depth range (aperture 300 mm): stochastic against the full kernel; and
-#               n-thesis/: the thesis scene at its own aperture (40 mm), where the report states mean n^2
+#   n30/        n = 30 everywhere (focus before the volume, aperture 300 mm): stochastic against the full kernel,
+#               skipping off (n30-skip/: on); and n-thesis-A/: the thesis scene at apertures A = 40 (its own)
+#               to 300 mm, skipping off, each with the full kernel's mean n^2 (thesis scene: about 535)
 #   tilt/       error against time for a tilted plane of focus: the oblique-vessel scene (its plane from "focus
 #               along"), and tilt-avm/: ct-angio-avm with the plane tilted 20 / -15 degrees
 #   progressive/ error against time of every method, k = 1..16 frames (the curves side by side)
@@ -18,6 +19,7 @@
 # Usage (source tree in SRC, default .; scans in DATA, default .device-data; header-only deps in .deps):
 #   SRC=. bash scripts/device/gpu-perf.sh [lease|full]
 # lease (default): the list above within DEADLINE_S seconds (default 560) of the start, build included;
+# ratios: only the n = 30 and thesis-blur steps (and the baseline's, with BASE_SRC);
 # full: the same with 5 repeats and no deadline (for a call that has the whole 10 minutes to spare after a build).
 # Everything lands in $OUT (8 files at most): perf.log, build.log, registers.txt and reports.tgz, which is
 # re-packed after every step (the plots and report.md/json of each).
@@ -87,6 +89,7 @@ bench() {
   return 0
 }
 dof=full-focus,stochastic,stochastic-coherent,full-kernel
+if [ "$mode" != ratios ]; then
 bench micro --backends cuda,cuda-sm16 --scenes ct-angio-avm,phantom-large --sizes 1920x1080 \
   --methods full-focus,stochastic,full-pipeline --texture-ceiling 256,512
 bench rocking --backends cuda,cuda-sm16 --scenes ct-angio-avm --sizes 1920x1080 --rocking 16
@@ -94,10 +97,20 @@ bench skip-off --backends cuda --scenes phantom-thesis,ct-angio-avm --sizes 512x
   --texture-ceiling none --set quality.empty_space_skipping=false
 bench skip-on --backends cuda --scenes phantom-thesis,ct-angio-avm,phantom-large --sizes 512x512,1920x1080 \
   --methods "$dof,full-pipeline" --texture-ceiling none
-bench n30 --backends cuda --scenes phantom-thesis,ct-angio-avm --sizes 512x512 --methods stochastic,full-kernel \
-  --texture-ceiling none --set lens.aperture_mm=300
-bench n-thesis --backends cuda --scenes phantom-thesis --sizes 512x512 --methods full-focus,stochastic,full-kernel \
-  --texture-ceiling none --set quality.empty_space_skipping=false
+fi
+# n = 30 everywhere: the focus 50 mm in front of the camera, far before the volume, and a 300 mm aperture put every
+# sample at n_max (the report's n at the near and far corners says so); skipping off as in the thesis, then on.
+n30=(--sizes 512x512 --methods stochastic,full-kernel --set lens.aperture_mm=300 --set lens.focus_mm=50)
+bench n30 --backends cuda --scenes phantom-thesis,ct-angio-avm "${n30[@]}" --texture-ceiling none \
+  --set quality.empty_space_skipping=false
+bench n30-skip --backends cuda --scenes phantom-thesis,ct-angio-avm "${n30[@]}" --texture-ceiling none
+# The thesis scene at growing apertures, skipping off: full-kernel points per step (the mean n^2 of its work)
+# against the thesis's about 535, with the DoF share and the speed-up at each.
+for a in 40 120 200 300; do
+  bench "n-thesis-$a" --backends cuda --scenes phantom-thesis --sizes 512x512 --methods full-focus,stochastic,full-kernel \
+    --texture-ceiling none --set quality.empty_space_skipping=false --set lens.aperture_mm=$a
+done
+if [ "$mode" != ratios ]; then
 tilted=full-focus,stochastic,progressive-stochastic,full-kernel
 bench tilt --backends cuda --scenes oblique-vessel-tilted --sizes 512x512 --methods "$tilted" --progressive 2,4,8,16 \
   --texture-ceiling none
@@ -106,13 +119,16 @@ bench tilt-avm --backends cuda --scenes ct-angio-avm --sizes 512x512 --methods "
 bench progressive --backends cuda --scenes phantom-thesis,ct-angio-avm --sizes 512x512 \
   --methods "full-focus,stochastic,random,stochastic-no-reflection,stochastic-coherent,progressive-stochastic,progressive-stochastic-coherent,full-kernel" \
   --progressive 1,2,4,8,16 --texture-ceiling none
+fi
 if [ -n "${base_pid:-}" ]; then
   # The same bench cells with the baseline's bench, after this code's, on the same GPU in the same sitting.
   if wait "$base_pid" && [ -x build-base/app/bench/focusdvr-bench ]; then
     bench_bin=build-base/app/bench/focusdvr-bench
-    bench baseline-skip-off --backends cuda --scenes phantom-thesis,ct-angio-avm --sizes 512x512,1920x1080 \
+    [ "$mode" = ratios ] && bench baseline-n30 --backends cuda --scenes phantom-thesis,ct-angio-avm "${n30[@]}" \
+      --set quality.empty_space_skipping=false
+    [ "$mode" != ratios ] && bench baseline-skip-off --backends cuda --scenes phantom-thesis,ct-angio-avm --sizes 512x512,1920x1080 \
       --methods full-focus,stochastic,full-kernel --set quality.empty_space_skipping=false
-    bench baseline-skip-on --backends cuda --scenes phantom-thesis,ct-angio-avm,phantom-large --sizes 512x512,1920x1080 \
+    [ "$mode" != ratios ] && bench baseline-skip-on --backends cuda --scenes phantom-thesis,ct-angio-avm,phantom-large --sizes 512x512,1920x1080 \
       --methods full-focus,stochastic,full-pipeline
   else
     echo "baseline build failed:"; grep -E "error" /tmp/gpu-perf-base-configure.log /tmp/gpu-perf-build-base.log | head
