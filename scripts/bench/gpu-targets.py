@@ -63,19 +63,25 @@ def main():
     ratios("skip-on", "DoF share, skipping on", "dof_share_of_full_focus", ">= 50%", pct, lambda v: v >= 0.5)
     ratios("n30", "stochastic vs full kernel, n = 30", "stochastic_over_full_kernel", ">= 268x",
            lambda v: "%.0fx" % v, lambda v: v >= 268)
-    ratios("n-thesis", "stochastic vs full kernel, thesis blur", "stochastic_over_full_kernel", "reported (thesis 268x)",
-           lambda v: "%.1fx" % v, lambda v: True)
+    ratios("n30-skip", "stochastic vs full kernel, n = 30, skipping on", "stochastic_over_full_kernel", "reported",
+           lambda v: "%.0fx" % v, lambda v: True)
+    # The thesis scene at growing apertures (n-thesis-A/): the speed-up against the full kernel's mean n^2.
+    for d in sorted((d for d in os.listdir(root) if d.startswith("n-thesis")), key=lambda d: int(d.split("-")[-1])
+                    if d.split("-")[-1].isdigit() else 0):
+        ratios(d, "stochastic vs full kernel, thesis scene, aperture %s mm" % d.split("-")[-1],
+               "stochastic_over_full_kernel", "reported (thesis 268x at mean n^2 about 535)", lambda v: "%.1fx" % v,
+               lambda v: True)
 
     micro = load(os.path.join(root, "micro"))
     if micro is None:
         missing.append("1080p frame times, ceiling and 16-SM proxy (micro/)")
     else:
-        dev = "; ".join(micro["machine"]["devices"])
+        dev = micro["machine"]["devices"][0]  # the whole GPU: the texture microbench runs there
         for scene, method, goal in (("ct-angio-avm", "stochastic", 2.0), ("phantom-large", "full-pipeline", 1.0)):
             c = cell(micro, scene, "cuda", "1920x1080", method)
             if c:
                 row(rows, "1080p %s" % method, scene + " cuda", "%.2f ms" % c["ms_median"], "<= %.1f ms" % goal,
-                    c["ms_median"] <= goal, dev)
+                    c["ms_median"] <= goal, c["device"])
         for scene in ("ct-angio-avm", "phantom-large"):
             c = cell(micro, scene, "cuda-sm16", "1920x1080", "full-pipeline")
             if c:
@@ -91,7 +97,7 @@ def main():
             f = c["samples_per_s"] / best["samples_per_s"]
             row(rows, "fetch-only within 80% of the u16 ceiling", "%s %s" % (c["scene"], size(c["image"])),
                 "%.3g vs %.3g samples/s = %.0f%%" % (c["samples_per_s"], best["samples_per_s"], 100 * f), ">= 80%",
-                f >= 0.8, dev)
+                f >= 0.8, c["device"])
         for t in micro.get("texture_ceiling", []):
             row(rows, "texture ceiling", "%s %d^3" % (t["format"], t["size"]), "%.3g samples/s" % t["samples_per_s"],
                 "measured", True, dev)
