@@ -3,6 +3,7 @@
 # latency) make the DoF frames faster? Builds the bench three times (nvcc default, -maxrregcount=64, =48), checks
 # CPU against CUDA for each cap, then runs the same 1080p cells on the whole GPU and on 16 SMs with each build,
 # interleaved over two rounds. Carry .deps and .device-data. Results: $OUT/regcap.log and $OUT/regcap.tgz.
+# CAPS sets the builds (default: "default 64 48").
 set -uo pipefail
 OUT=${OUT:-out-regcap}
 mkdir -p "$OUT"
@@ -11,7 +12,8 @@ root=$(pwd)
 data=$root/.device-data
 t0=$(date +%s)
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
-caps="default 64 48"
+caps=${CAPS:-"default 64 48"}
+pids=()
 for cap in $caps; do
   flags="-Xptxas=-v"
   [ "$cap" != default ] && flags="$flags -maxrregcount=$cap"
@@ -21,8 +23,10 @@ for cap in $caps; do
      -DFOCUSDVR_GTEST_SOURCE_DIR="$root/.deps/googletest" -DFOCUSDVR_SHARED_DATA="$data" >/dev/null 2>&1 &&
    cmake --build "build-cap-$cap" --target focusdvr-bench test_gpu_agreement -j16 >"/tmp/build-cap-$cap.log" 2>&1 ||
    echo "build $cap failed") &
+  pids+=($!)
 done
-wait
+# Only the builds: a bare `wait` would also wait for the tee of the log's process substitution, i.e. forever.
+wait "${pids[@]}"
 echo "built in $(($(date +%s) - t0)) s"
 for cap in $caps; do
   echo "== cap $cap: registers / spills of the DoF variants"
