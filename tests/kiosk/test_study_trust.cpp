@@ -345,15 +345,32 @@ TEST(StudyTrust, AKeyPressedDuringASlowFrameKeepsItsTime) {
   // The pointer over the window: without a window manager the focus follows it.
   Child mv = spawn({xdotool, "mousemove", "400", "280"}, dir + "/xdo0.txt", {"DISPLAY=" + disp});
   ASSERT_EQ(wait_for(mv, 20), 0) << read_file(dir + "/xdo0.txt");
-  std::vector<std::pair<double, double>> pressed;  // [before, after] the xdotool run, monotonic seconds
+  auto answers_stored = [&] {
+    size_t n = 0;
+    study::StudyDb db(db_path);
+    for (const auto& e : db.events("keys")) n += e.event.kind == study::SessionEvent::AnswerGiven ? 1 : 0;
+    return n;
+  };
+  // [before, after] the xdotool run of the press that was answered, monotonic seconds. A press that comes while
+  // its screen is not yet on display is ignored by design (the guard against answering a screen unseen); when a
+  // frame is slower than the pause between the keys (sanitizer builds: 1.3 s), the key is pressed again until it
+  // counts, and the stamp is checked against the press that counted.
+  std::vector<std::pair<double, double>> pressed;
   for (const char* key : {"y", "n"}) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(1300));
-    const double t0 = monotonic_s();
-    Child kp = spawn({xdotool, "key", key}, dir + "/xdo.txt", {"DISPLAY=" + disp});
-    ASSERT_EQ(wait_for(kp, 20), 0) << read_file(dir + "/xdo.txt");
-    pressed.push_back({t0, monotonic_s()});
+    const size_t before = answers_stored();
+    for (int attempt = 0; attempt < 5 && answers_stored() == before; ++attempt) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1300));
+      const double t0 = monotonic_s();
+      Child kp = spawn({xdotool, "key", key}, dir + "/xdo.txt", {"DISPLAY=" + disp});
+      ASSERT_EQ(wait_for(kp, 20), 0) << read_file(dir + "/xdo.txt");
+      const double t1 = monotonic_s();
+      // The answer is stored when the frame in progress ends: wait for it (frames take up to a few seconds).
+      for (int i = 0; i < 100 && answers_stored() == before; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      if (answers_stored() > before) pressed.push_back({t0, t1});
+    }
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(3000));  // the last slow frame ends, the answer is stored
+  ASSERT_EQ(pressed.size(), 2u) << "the key presses did not arrive: " << read_file(dir + "/log.txt");
   kill(k.pid, SIGTERM);
   ASSERT_EQ(wait_for(k, 60), 0) << read_file(dir + "/log.txt");
   k.pid = -1;
