@@ -33,8 +33,6 @@ namespace fdvr {
 
 namespace {
 
-std::int64_t mono_ns() { return monotonic_now_ns(); }
-
 // Renders series thumbnails in a background thread (lowest priority, CPU backend), one at a time, so the
 // kiosk's own frames keep the machine.
 class ThumbnailWorker {
@@ -236,7 +234,7 @@ class BrowserMode : public KioskMode {
       try {
         std::rethrow_exception(std::exchange(load_error_, nullptr));
       } catch (const std::exception& e) {
-        note(std::string("cannot open the series: ") + e.what(), mono_ns());
+        note(std::string("cannot open the series: ") + e.what(), monotonic_now_ns());
         throw;
       }
     }
@@ -382,11 +380,11 @@ class BrowserMode : public KioskMode {
   }
   void cycle_date() {
     date_choice_ = (date_choice_ + 1) % 4;
-    run_query(mono_ns());
+    run_query(monotonic_now_ns());
   }
   void cycle_modality() {
     modality_choice_ = (modality_choice_ + 1) % 3;
-    run_query(mono_ns());
+    run_query(monotonic_now_ns());
   }
   static std::string dicom_date(int days_back) {
     std::time_t t = std::time(nullptr) - std::time_t(days_back) * 86400;

@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <memory>
 #include <malloc.h>
-#include <time.h>
 
 #include "app/scene/scene.h"
 #include "app/scene/scene_build.h"
@@ -39,8 +38,6 @@
 namespace fdvr {
 
 namespace {
-
-std::int64_t now_ns() { return monotonic_now_ns(); }
 
 // No scene configured: the first-run scene (first_run_scene.h), the phantom with depth of field on.
 Scene load_kiosk_scene(const std::string& path, const std::vector<std::string>& overrides) {
@@ -227,7 +224,7 @@ void Kiosk::save_image(const Image& img, const std::string& path, const char* wh
   try {
     write_image(img, path);
     spdlog::info("{} written to {}", what, path);
-    note(std::string(what) + ": " + path, now_ns(), 3);
+    note(std::string(what) + ": " + path, monotonic_now_ns(), 3);
   } catch (const InputError& e) {
     spdlog::error("{}", e.what());
   }
@@ -364,9 +361,9 @@ void Kiosk::render_frame(std::int64_t now) {
   if (hud_shown()) m = hud_model(), m.refine_frames = refine;
   present_->compose({ir.x, ir.y, ir.w, ir.h}, hud_shown() ? &m : nullptr,
                     last_frame_ns_ ? double(now - last_frame_ns_) * 1e-9 : 1.0 / 60, [&] {
-                      if (mode_) mode_->draw(dw, dh, now_ns());  // on display from now (after the render)
+                      if (mode_) mode_->draw(dw, dh, monotonic_now_ns());  // on display from now (after the render)
                     });
-  presented_overlay_ = overlay_key(now_ns());
+  presented_overlay_ = overlay_key(monotonic_now_ns());
 }
 
 // The last image again with the overlays as they are now (HUD, message, the mode's screen): no render.
@@ -376,10 +373,10 @@ void Kiosk::recomposite() {
   HudModel m;
   if (hud) m = hud_model(), m.refine_frames = refine_frames();
   present_->compose({ir.x, ir.y, ir.w, ir.h}, hud ? &m : nullptr, 1.0 / 60, [&] {
-    if (mode_) mode_->draw(present_->width(), present_->height(), now_ns());
+    if (mode_) mode_->draw(present_->width(), present_->height(), monotonic_now_ns());
   });
   present_->present();
-  presented_overlay_ = overlay_key(now_ns());
+  presented_overlay_ = overlay_key(monotonic_now_ns());
 }
 
 // "Focus along": a point under the pointer (or the study author's crosshair, or the screen centre); the second
@@ -435,7 +432,7 @@ void Kiosk::rock_step(std::int64_t now) {
     if (hud_shown()) m = hud_model(), m.refine_frames = refine_frames();
     present_->compose({ir.x, ir.y, ir.w, ir.h}, hud_shown() ? &m : nullptr,
                       last_frame_ns_ ? double(now - last_frame_ns_) * 1e-9 : 1.0 / 60, [&] {
-                        if (mode_) mode_->draw(present_->width(), present_->height(), now_ns());
+                        if (mode_) mode_->draw(present_->width(), present_->height(), monotonic_now_ns());
                       });
     present_->present();
   };
@@ -454,10 +451,10 @@ void Kiosk::rock_step(std::int64_t now) {
   };
   host.wait = [&](double s) { present_->display().wait_events(std::max(1e-3, std::min(s, cfg_.wait_timeout_ms * 1e-3))); };
   host.show = [&](const std::uint8_t* rgba, int sw, int sh) {
-    const std::int64_t t0 = now_ns();
+    const std::int64_t t0 = monotonic_now_ns();
     present_->presenter().upload_rgba8(rgba, sw, sh);
     compose();
-    shown_at = now_ns();
+    shown_at = monotonic_now_ns();
     rock_present_ms_.add(double(shown_at - t0) * 1e-6);
     if (!opt_.frames_out_dir.empty()) {
       Image img(sw, sh);
@@ -480,7 +477,7 @@ void Kiosk::rock_step(std::int64_t now) {
 
 // Timings of a presented frame.
 void Kiosk::after_present() {
-  const std::int64_t presented = now_ns();
+  const std::int64_t presented = monotonic_now_ns();
   if (const std::int64_t t = view_.take_unpresented()) latencies_ms_.add(double(presented - t) * 1e-6);
   frame_ms_ = last_frame_ns_ ? double(presented - last_frame_ns_) * 1e-6 : render_ms_;
   if (last_frame_ns_) frame_times_ms_.add(frame_ms_);
@@ -544,7 +541,7 @@ HudModel Kiosk::hud_model() const {
   else if (accumulated < refine) std::snprintf(st, sizeof st, "refining %d/%d", accumulated, refine);
   else std::snprintf(st, sizeof st, "converged %d, idle", accumulated);
   m.state = st;
-  if (now_ns() < message_until_ns_) m.message = message_;
+  if (monotonic_now_ns() < message_until_ns_) m.message = message_;
   return m;
 }
 
@@ -691,7 +688,7 @@ int Kiosk::run() {
       spdlog::warn("{} (starting from the scene's view)", e.what());
     }
   }
-  const std::int64_t start = now_ns();
+  const std::int64_t start = monotonic_now_ns();
   last_user_ns_ = start;
   start_sources(start);
   view_.restart_still(start, cfg_.settle_ms);  // the first frame is a still view
@@ -703,7 +700,7 @@ int Kiosk::run() {
   bool exited_converged = false;
 
   while (!ServiceSignals::quit()) {
-    std::int64_t now = now_ns();
+    std::int64_t now = monotonic_now_ns();
     if (ServiceSignals::take_reload()) reload_config();
     // 1. Controls from every source, in one stream.
     bool quit = false;
@@ -806,7 +803,7 @@ int Kiosk::run() {
       }
       if (opt_.max_frames > 0 && frames_ >= opt_.max_frames) break;
     }
-    now = now_ns();
+    now = monotonic_now_ns();
     if (saver_) {
       try {
         saver_->maybe_save(now, view_.saved_state());

@@ -3,7 +3,6 @@
 #include <GLFW/glfw3.h>
 
 #include <stdexcept>
-#include <time.h>
 
 #include "display_backends.h"
 #include "platform/os/monotonic_clock.h"
@@ -11,8 +10,6 @@
 namespace fdvr {
 
 namespace {
-
-std::int64_t now_ns() { return monotonic_now_ns(); }
 
 int mods_of(int glfw_mods) {
   return (glfw_mods & GLFW_MOD_SHIFT ? keys::ModShift : 0) | (glfw_mods & GLFW_MOD_CONTROL ? keys::ModControl : 0) |
@@ -104,7 +101,7 @@ class WindowDisplay final : public Display {
 
  private:
   void push(UiEvent e, double sx = 0, double sy = 0) {
-    e.time_ns = now_ns();
+    e.time_ns = monotonic_now_ns();
     if (e.type == UiEvent::Scroll) {
       e.x = sx;
       e.y = sy;
@@ -126,7 +123,7 @@ class WindowDisplay final : public Display {
     if (glfwWindowShouldClose(window_)) {
       glfwSetWindowShouldClose(window_, GLFW_FALSE);
       UiEvent e{UiEvent::CloseRequest};
-      e.time_ns = now_ns();
+      e.time_ns = monotonic_now_ns();
       out.push_back(e);
     }
     return out;
