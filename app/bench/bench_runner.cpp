@@ -107,6 +107,14 @@ int backend_sm_limit(const std::string& backend) {
   throw InputError("unknown backend \"" + backend + "\" (cpu, cuda, or cuda-smN: the GPU confined to N SMs)");
 }
 
+bool is_cuda_backend(const std::string& backend) { return backend.rfind("cuda", 0) == 0; }
+
+std::unique_ptr<Renderer> make_backend_renderer(const std::string& backend) {
+  RendererOptions ropt;
+  ropt.gpu_sm_limit = backend_sm_limit(backend);
+  return make_renderer(is_cuda_backend(backend) ? Backend::Cuda : Backend::Cpu, ropt);
+}
+
 ImageSize parse_size(const std::string& text) {
   ImageSize s;
   char x = 0;
@@ -175,10 +183,7 @@ BenchReport run_bench(const BenchOptions& o) {
     TransferTable table = build_transfer_table(scene, volume);
 
     for (const std::string& backend_name : o.backends) {
-      // "cuda" is the whole GPU; "cuda-smN" the same renderer confined to N SMs by a green context.
-      const bool cuda = backend_name.rfind("cuda", 0) == 0;
-      RendererOptions ropt;
-      ropt.gpu_sm_limit = backend_sm_limit(backend_name);
+      const bool cuda = is_cuda_backend(backend_name);
       std::string why;
       if (cuda && !cuda_backend_available(&why)) {
         report.notes.push_back(backend_name + " backend skipped for scene " + name + ": " + why);
@@ -187,9 +192,9 @@ BenchReport run_bench(const BenchOptions& o) {
       }
       std::unique_ptr<Renderer> renderer;
       try {
-        renderer = make_renderer(cuda ? Backend::Cuda : Backend::Cpu, ropt);
+        renderer = make_backend_renderer(backend_name);
       } catch (const std::runtime_error& e) {
-        if (ropt.gpu_sm_limit == 0) throw;
+        if (backend_sm_limit(backend_name) == 0) throw;
         report.notes.push_back(backend_name + " backend skipped for scene " + name + ": " + e.what());
         log(o, report.notes.back());
         continue;

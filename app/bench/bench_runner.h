@@ -2,11 +2,13 @@
 // errors against the full-kernel ground truth and the thesis's ratios.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "app/scene/scene.h"
 #include "bench_types.h"
+#include "kernels/renderer.h"
 
 namespace fdvr {
 
@@ -32,6 +34,10 @@ std::vector<BenchMethod> parse_methods(const std::vector<std::string>& names, co
 ImageSize parse_size(const std::string& text);
 // SMs a backend name asks for: 0 for "cpu" and "cuda", N for "cuda-smN"; throws InputError naming the text.
 int backend_sm_limit(const std::string& backend);  // "512x512"; throws InputError naming the text
+// The renderer a backend name stands for: "cpu", "cuda" (the whole GPU) or "cuda-smN" (the same renderer confined
+// to N SMs by a green context). Throws std::runtime_error naming the problem (no CUDA, no such split).
+std::unique_ptr<Renderer> make_backend_renderer(const std::string& backend);
+bool is_cuda_backend(const std::string& backend);
 
 // Loads a bench scene: overrides applied, and a relative non-phantom volume source resolved against data_dir.
 Scene load_bench_scene(const std::string& name_or_path, const BenchOptions& o, std::string* file_out = nullptr);

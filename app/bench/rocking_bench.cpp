@@ -30,14 +30,11 @@ std::vector<RockingBenchRecord> run_rocking_bench(const BenchOptions& o, int pos
   std::vector<RockingBenchRecord> out;
   for (const std::string& name : o.scenes)
     for (const std::string& backend : o.backends) {
-      // "cuda" is the whole GPU, "cuda-smN" the same renderer on N SMs (as in the matrix).
-      const bool cuda = backend.rfind("cuda", 0) == 0;
+      const bool cuda = is_cuda_backend(backend);
       if (cuda && !cuda_backend_available()) continue;
       size_t used_before = 0, used_after = 0, gpu_total = 0;
       const bool measured = cuda && gpu_memory_in_use(&used_before, &gpu_total);
-      RendererOptions ropt;
-      ropt.gpu_sm_limit = backend_sm_limit(backend);
-      std::unique_ptr<Renderer> r = make_renderer(cuda ? Backend::Cuda : Backend::Cpu, ropt);
+      std::unique_ptr<Renderer> r = make_backend_renderer(backend);
       Scene base = load_bench_scene(name, o);
       Volume v = load_scene_volume(base);
       r->set_volume(v);
