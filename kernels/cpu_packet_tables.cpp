@@ -49,7 +49,7 @@ static bool reaches_zero(const TransferTableView& tf, float a, float b) {
   const int i0 = std::max(0, int(std::ceil((a - tf.v0) * tf.inv_dv)));
   const int i1 = std::min(tf.size - 1, int(std::floor((b - tf.v0) * tf.inv_dv)));
   for (int i = i0; i <= i1; ++i)
-    if (tf.alpha_nominal[i] == 0.f) return true;
+    if (tf.rgba_nominal[i].w == 0.f) return true;
   return false;
 }
 
@@ -64,7 +64,7 @@ void DirectTable::build(const TransferTableView& tf, const Volume16& vol, float 
   for (int m = 0; m < kDirectTableSize; ++m) {
     const float code = (float(m) + 0.5f) * bin_codes;
     const float v = vol.lo + code / vol.scale;
-    // The reference classification at the bin's centre; tf.alpha_nominal is the frame's full-step opacity.
+    // The reference classification at the bin's centre; tf.rgba_nominal holds the frame's full-step opacity.
     const Sample s = classify(tf, v, tf.nominal_ds);
     alpha[m] = s.a;
     r[m] = s.c.x;

@@ -62,8 +62,7 @@ FDVR_HD FDVR_INLINE float coc_pixels_tilted(const LensParams& lens, float Lp, fl
 
 // The blur level of a DoF sample at depth Lp on a ray with depth scale k (k = focus_depth_scale(...)).
 FDVR_HD FDVR_INLINE int dof_blur_level(const LensParams& lens, float Lp, float k) {
-  if (!(lens.aperture_mm > 0.f)) return 1;
-  return blur_level_from_coc(coc_pixels_tilted(lens, Lp, k), lens.blur_scale, lens.n_max);
+  return DepthBlur::make(lens, k, lens.band_scale).level(Lp);
 }
 
 // "Focus along": the plane of focus through two points (patient mm), e.g. the two ends of a vessel.

@@ -43,9 +43,48 @@ FDVR_HD FDVR_INLINE int blur_level_from_coc(float c_px, float blur_scale, int n_
   return n > n_max ? n_max : n;
 }
 
+// The DoF blur level along one ray, with the lens's constants folded once per ray: a ray-cast step pays one
+// division where coc_pixels pays three (the level is on the dependent chain from a step's depth to its kernel
+// fetch). It is coc_pixels_tilted (focal_plane.h) with k and the band's scale fixed, regrouped:
+//   n = 1 + round(blur_scale * Phi / (L * pitch) * max(0, |k Lp - L| - h * band) / Lp),
+// so it can differ from blur_level_from_coc(coc_pixels(...)) only for a sample within float rounding of a level
+// boundary. Every caller that needs a level (the rays, the blur margin, the bench's face levels) goes through
+// this, so they agree on every sample. The extreme cases are those of coc_pixels: no aperture -> 1; Lp <= 0 or
+// NaN -> n_max; a huge or tiny focus distance gives a finite or infinite (clamped) circle, never NaN.
+struct DepthBlur {
+  float k = 1.f;       // the ray's focus depth scale (focal_plane.h); 1 for an untilted lens
+  float focus = 0.f;   // L
+  float band = 0.f;    // h * band_scale: the in-focus slab's half width in depth
+  float scale = 0.f;   // blur_scale * Phi / L / pitch: pixels of blur per unit of excess / Lp
+  int n_max = 1;
+  bool on = false;     // false: no aperture, every sample is sharp
+
+  FDVR_HD static DepthBlur make(const LensParams& lens, float k, float band_scale) {
+    DepthBlur b;
+    b.on = lens.aperture_mm > 0.f;
+    b.k = k;
+    b.focus = lens.focus_mm;
+    b.band = lens.half_range_mm * band_scale;
+    // Divided in this order so a huge L gives 0 and a tiny one +inf, as coc_pixels's (excess / L) / Lp does.
+    b.scale = ((lens.blur_scale * lens.aperture_mm) / lens.focus_mm) / lens.pixel_pitch;
+    b.n_max = lens.n_max;
+    return b;
+  }
+  FDVR_HD FDVR_INLINE int level(float Lp) const {
+    if (!on) return 1;
+    if (!(Lp > 0.f)) return n_max;  // at or behind the lens (and NaN): the limit Lp -> 0+
+    const float excess = fabsf(k * Lp - focus) - band;
+    if (!(excess > 0.f)) return 1;
+    const float c = scale * excess / Lp;
+    if (!(c < float(n_max))) return n_max;  // also +inf and NaN
+    if (!(c > 0.f)) return 1;
+    const int n = 1 + int(c + 0.5f);
+    return n > n_max ? n_max : n;
+  }
+};
+
 FDVR_HD FDVR_INLINE int dof_blur_level(const LensParams& lens, float Lp) {
-  if (!(lens.aperture_mm > 0.f)) return 1;
-  return blur_level_from_coc(coc_pixels(lens, Lp), lens.blur_scale, lens.n_max);
+  return DepthBlur::make(lens, 1.f, 1.f).level(Lp);
 }
 
 // DoF + TFBB rule (Algorithm 4.1): a sample blurred by TFBB keeps its TFBB level; a sample in focus by TFBB

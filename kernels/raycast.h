@@ -85,18 +85,32 @@ struct Sample {
   int blur;
 };
 
+// One table entry; on the GPU as a single 16-byte read-only load (the tables are float4 buffers there), which a
+// struct of four floats does not compile to.
+FDVR_HD FDVR_INLINE Vec4 load_entry(const Vec4* table, int i) {
+#ifdef __CUDA_ARCH__
+  const float4 e = __ldg(reinterpret_cast<const float4*>(table) + i);
+  return {e.x, e.y, e.z, e.w};
+#else
+  return table[i];
+#endif
+}
+
 FDVR_HD FDVR_INLINE Sample classify(const TransferTableView& tf, float v, float ds) {
   float f = (v - tf.v0) * tf.inv_dv;
   f = clampf(f, 0.f, float(tf.size - 1));
   int i = int(f);
   if (i > tf.size - 2) i = tf.size - 2;
   float w = f - float(i);
-  Vec4 e0 = tf.rgb_sigma[i], e1 = tf.rgb_sigma[i + 1];
   Sample s;
-  s.c = {lerpf(e0.x, e1.x, w), lerpf(e0.y, e1.y, w), lerpf(e0.z, e1.z, w)};
   if (ds == tf.nominal_ds) {
-    s.a = lerpf(tf.alpha_nominal[i], tf.alpha_nominal[i + 1], w);
+    // The common full-length step: colour and opacity from the frame's own table, two loads in all.
+    const Vec4 e0 = load_entry(tf.rgba_nominal, i), e1 = load_entry(tf.rgba_nominal, i + 1);
+    s.c = {lerpf(e0.x, e1.x, w), lerpf(e0.y, e1.y, w), lerpf(e0.z, e1.z, w)};
+    s.a = lerpf(e0.w, e1.w, w);
   } else {
+    const Vec4 e0 = load_entry(tf.rgb_sigma, i), e1 = load_entry(tf.rgb_sigma, i + 1);
+    s.c = {lerpf(e0.x, e1.x, w), lerpf(e0.y, e1.y, w), lerpf(e0.z, e1.z, w)};
     float sigma = lerpf(e0.w, e1.w, w);
     s.a = -expm1f(-sigma * ds);  // 1 - exp(-sigma ds): in [0, 1] for any sigma * ds, however stiff
   }
@@ -124,12 +138,15 @@ FDVR_HD FDVR_INLINE Vec3 shade(const RenderParams& p, const Sampler& vol, Vec3 x
           minf(c.z * k + p.shade.specular * spec, 1.f)};
 }
 
-template <class Sampler, bool Shade, bool CountStats, bool KnownInside = false>
-FDVR_HD FDVR_INLINE Sample sample_at(const RenderParams& p, const Sampler& vol, const TransferTableView& tf, Vec3 x,
-                                     float ds, RayCounters& cnt) {
-  if (!KnownInside && !inside_visible(p, x)) return {{p.empty_rgba.x, p.empty_rgba.y, p.empty_rgba.z}, 0.f, 1};
-  if constexpr (CountStats) ++cnt.fetches;
-  Sample s = classify(tf, vol.sample(x), ds);
+FDVR_HD FDVR_INLINE Sample empty_sample(const RenderParams& p) {
+  return {{p.empty_rgba.x, p.empty_rgba.y, p.empty_rgba.z}, 0.f, 1};
+}
+
+// What the value v fetched at x becomes: classified, shaded where asked.
+template <class Sampler, bool Shade>
+FDVR_HD FDVR_INLINE Sample finish_sample(const RenderParams& p, const Sampler& vol, const TransferTableView& tf,
+                                         Vec3 x, float v, float ds) {
+  Sample s = classify(tf, v, ds);
   // A transparent sample is empty space wherever it lies: it carries the edge-highlighting colour, so blurred
   // edges against air inside the volume are tinted like those at the volume's border (design section 4).
   if (!(s.a > 0.f)) {
@@ -138,6 +155,14 @@ FDVR_HD FDVR_INLINE Sample sample_at(const RenderParams& p, const Sampler& vol, 
   }
   if constexpr (Shade) s.c = shade(p, vol, x, s.c, Vec3{});
   return s;
+}
+
+template <class Sampler, bool Shade, bool CountStats, bool KnownInside = false>
+FDVR_HD FDVR_INLINE Sample sample_at(const RenderParams& p, const Sampler& vol, const TransferTableView& tf, Vec3 x,
+                                     float ds, RayCounters& cnt) {
+  if (!KnownInside && !inside_visible(p, x)) return empty_sample(p);
+  if constexpr (CountStats) ++cnt.fetches;
+  return finish_sample<Sampler, Shade>(p, vol, tf, x, vol.sample(x), ds);
 }
 
 // Offset from the sample point A' to kernel element e (0..n^2-1) of an n x n kernel (eq. 3.4): element (i, j) =
@@ -169,7 +194,8 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
                       const SamplingTables& tabs, const SkipGridView& skip, int px, int py, RayCounters& cnt) {
   constexpr bool kBlur = K != KernelSampling::None;
   Ray ray = setup_ray(p, px, py, kBlur && Dof);
-  const float focus_k = focus_depth_scale(p.lens, p.camera, px, py);  // this ray's tilted focus (focal_plane.h)
+  // This ray's blur level by depth, its tilted focus (focal_plane.h) and the lens folded in once.
+  const DepthBlur depth_blur = DepthBlur::make(p.lens, focus_depth_scale(p.lens, p.camera, px, py), p.lens.band_scale);
   Vec4 acc{0.f, 0.f, 0.f, 0.f};
   uint32_t pixel = uint32_t(py) * uint32_t(p.camera.width) + uint32_t(px);
   if (ray.t1 > ray.t0) {
@@ -221,8 +247,21 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
     // fetch and no TF lookup, and the image does not change.
     bool shell = false;
     auto sample_or_empty = [&](Vec3 xs, float dss) -> Sample {
-      if (shell && brick_distance(skip, xs) > 0) return {{p.empty_rgba.x, p.empty_rgba.y, p.empty_rgba.z}, 0.f, 1};
+      if (shell && brick_distance(skip, xs) > 0) return empty_sample(p);
       return sample_at<Sampler, Shade, CountStats>(p, vol, tf, xs, dss, cnt);
+    };
+    // The two points of a centrally reflected step, exactly as two sample_or_empty calls would take them, but
+    // both fetches are issued before either is classified: a GPU thread then waits out one texture latency per
+    // step instead of two in a row.
+    auto sample_pair = [&](Vec3 xa, Vec3 xb, float dss, Sample& sa, Sample& sb) {
+      const bool fa = !(shell && brick_distance(skip, xa) > 0) && inside_visible(p, xa);
+      const bool fb = !(shell && brick_distance(skip, xb) > 0) && inside_visible(p, xb);
+      float va = 0.f, vb = 0.f;
+      if (fa) va = vol.sample(xa);
+      if (fb) vb = vol.sample(xb);
+      if constexpr (CountStats) cnt.fetches += uint64_t(fa) + uint64_t(fb);
+      sa = fa ? finish_sample<Sampler, Shade>(p, vol, tf, xa, va, dss) : empty_sample(p);
+      sb = fb ? finish_sample<Sampler, Shade>(p, vol, tf, xb, vb, dss) : empty_sample(p);
     };
     // Segment boundaries come from the index alone, b(s) = (kf + s + jitter - 1/2) * step, so neighbouring
     // segments share their boundary float exactly and the lengths telescope to t1 - t0 even 10^4 steps out.
@@ -236,7 +275,7 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
       // DoF alone knows the blur level from the depth before fetching anything.
       constexpr bool kDepthOnly = kBlur && Dof && !Tfbb;
       int n_depth = 1;
-      if constexpr (kBlur && Dof) n_depth = dof_blur_level(p.lens, t * ray.cos_theta, focus_k);
+      if constexpr (kBlur && Dof) n_depth = depth_blur.level(t * ray.cos_theta);
       // The centre's own segment: clipped to the unwidened interval on DoF rays (see in_t0 above).
       float ca = ta, cb = tb;
       if constexpr (kBlur && Dof) {
@@ -257,8 +296,7 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
           const float t_exit = brick_exit(x, ray.origin_i, ray.dir_i, t);
           int reach = 0;
           if constexpr (kBlur && Dof)
-            reach = dof_reach_bricks(n_depth, dof_blur_level(p.lens, t_exit * ray.cos_theta, focus_k), t_exit * ray.cos_theta,
-                                     axis_reach);
+            reach = dof_reach_bricks(n_depth, depth_blur.level(t_exit * ray.cos_theta), t_exit * ray.cos_theta, axis_reach);
           if (d > reach) {
             float t_jump = t_exit;
             int k = d - 1 - reach;
@@ -267,7 +305,7 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
               if constexpr (kBlur && Dof) {
                 // The reach may be larger at the far end of the longer jump: shrink k to what holds there too (a
                 // shorter jump's reach is at most the larger of the two ends already checked).
-                const int reach_far = dof_reach_bricks(n_depth, dof_blur_level(p.lens, t_far * ray.cos_theta, focus_k),
+                const int reach_far = dof_reach_bricks(n_depth, depth_blur.level(t_far * ray.cos_theta),
                                                        t_far * ray.cos_theta, axis_reach);
                 const int k_far = d - 1 - reach_far;
                 if (k_far < k) {
@@ -291,7 +329,7 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
       }
       if constexpr (CountStats) ++cnt.steps;
       // A blurred DoF-only step needs no centre sample.
-      Sample centre{{p.empty_rgba.x, p.empty_rgba.y, p.empty_rgba.z}, 0.f, 1};
+      Sample centre = empty_sample(p);
       if (!kDepthOnly || n_depth == 1) {
         // Without blur the ray's interval lies inside the crop box and clip planes (setup_ray), so the centre
         // needs no inside test; blurred rays also march through the margin outside.
@@ -331,14 +369,15 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
             else e = window.next(n, rng, tabs);
             Vec3 off = kernel_offset(e, n, pr, pu);
             if constexpr (CountStats) ++cnt.kernel_fetches;
-            Sample s1 = sample_or_empty(x + off, ds);
             if constexpr (K == KernelSampling::StochasticNoReflection) {
+              const Sample s1 = sample_or_empty(x + off, ds);
               out.c = s1.c;
               out.a = s1.a;
             } else {
               // Central reflection: the point reflection of the kernel point through A'; RGBA averaged.
               if constexpr (CountStats) ++cnt.kernel_fetches;
-              Sample s2 = sample_or_empty(x - off, ds);
+              Sample s1, s2;
+              sample_pair(x + off, x - off, ds, s1, s2);
               out.c = (s1.c + s2.c) * 0.5f;
               out.a = 0.5f * (s1.a + s2.a);
             }

@@ -52,11 +52,11 @@ class CpuRenderer final : public Renderer {
     frame_.pixels.resize(size_t(W) * size_t(H));
     TransferTableView tf = table_.view();
     if (alpha_ds_ != p.step_mm) {
-      alpha_.resize(table_.rgb_sigma.size());
-      nominal_step_alphas(table_, p.step_mm, alpha_.data());
+      rgba_nominal_.resize(table_.rgb_sigma.size());
+      nominal_step_rgba(table_, p.step_mm, rgba_nominal_.data());
       alpha_ds_ = p.step_mm;
     }
-    tf.alpha_nominal = alpha_.data();
+    tf.rgba_nominal = rgba_nominal_.data();
     tf.nominal_ds = p.step_mm;
     const SamplingTables tabs = tables_.view();
     RayCounters total;
@@ -195,7 +195,7 @@ class CpuRenderer final : public Renderer {
   std::vector<int32_t> brick32_;     // the skip grid's distances for gathers (empty: stale)
   TransferTable table_;
   EmptySpaceMap skip_map_;
-  std::vector<float> alpha_;  // per-entry opacity at alpha_ds_
+  std::vector<Vec4> rgba_nominal_;  // per-entry colour and opacity at alpha_ds_
   float alpha_ds_ = -1.f;
   Image frame_;
   std::vector<std::array<double, 4>> sum_;

@@ -106,7 +106,7 @@ class CudaRenderer final : public Renderer {
     P_.resize(0);
     tf_rgb_.resize(0);
     tf_blur_.resize(0);
-    tf_alpha_.resize(0);
+    tf_rgba_nominal_.resize(0);
     occupancy_.resize(0);
     frame_.resize(0);
     sum_.resize(0);
@@ -196,12 +196,12 @@ class CudaRenderer final : public Renderer {
     tf.rgb_sigma = reinterpret_cast<const Vec4*>(tf_rgb_.ptr);
     tf.blur = tf_blur_.ptr;
     if (alpha_ds_ != p.step_mm) {
-      std::vector<float> a(table_.rgb_sigma.size());
-      nominal_step_alphas(table_, p.step_mm, a.data());
-      tf_alpha_.upload(a.data(), a.size());
+      std::vector<Vec4> a(table_.rgb_sigma.size());
+      nominal_step_rgba(table_, p.step_mm, a.data());
+      tf_rgba_nominal_.upload(reinterpret_cast<const float4*>(a.data()), a.size());
       alpha_ds_ = p.step_mm;
     }
-    tf.alpha_nominal = tf_alpha_.ptr;
+    tf.rgba_nominal = reinterpret_cast<const Vec4*>(tf_rgba_nominal_.ptr);
     tf.nominal_ds = p.step_mm;
     const KernelVariant variant = select_variant(p);
     RaycastLaunch a;
@@ -310,7 +310,7 @@ class CudaRenderer final : public Renderer {
   TransferTable table_;
   DeviceBuffer<float4> tf_rgb_;
   DeviceBuffer<uint8_t> tf_blur_;
-  DeviceBuffer<float> tf_alpha_;
+  DeviceBuffer<float4> tf_rgba_nominal_;
   float alpha_ds_ = -1.f;
   EmptySpaceMap skip_map_;
   DeviceBuffer<uint8_t> occupancy_;

@@ -12,8 +12,11 @@ float mapped_value(const TransferFunction& tf, float value) {
 }
 }  // namespace
 
-void nominal_step_alphas(const TransferTable& t, float ds, float* alpha) {
-  for (size_t i = 0; i < t.rgb_sigma.size(); ++i) alpha[i] = float(-std::expm1(-double(t.rgb_sigma[i].w) * double(ds)));
+void nominal_step_rgba(const TransferTable& t, float ds, Vec4* rgba) {
+  for (size_t i = 0; i < t.rgb_sigma.size(); ++i) {
+    const Vec4 e = t.rgb_sigma[i];
+    rgba[i] = {e.x, e.y, e.z, float(-std::expm1(-double(e.w) * double(ds)))};
+  }
 }
 
 float material_opacity(const TransferFunction& tf, const Material& m, float v) {

@@ -37,14 +37,15 @@ struct TransferTableView {
   const uint8_t* blur = nullptr;    // TFBB level of the dominant material
   int size = 0;
   float v0 = 0.f, inv_dv = 1.f;
-  // Per-entry opacity 1 - exp(-sigma * nominal_ds) for the frame's step, so the common full-length step needs
-  // no exponential; the clipped first and last segments of a ray compute theirs from sigma.
-  const float* alpha_nominal = nullptr;
+  // Per entry: the colour and the opacity 1 - exp(-sigma * nominal_ds) of the frame's step, so the common
+  // full-length step needs no exponential and one table; the clipped first and last segments of a ray compute
+  // theirs from sigma.
+  const Vec4* rgba_nominal = nullptr;
   float nominal_ds = -1.f;
 };
 
-// Fills `alpha` (one entry per table entry) for steps of length ds.
-void nominal_step_alphas(const struct TransferTable& t, float ds, float* alpha);
+// Fills `rgba` (one entry per table entry) with each entry's colour and its opacity for steps of length ds.
+void nominal_step_rgba(const struct TransferTable& t, float ds, Vec4* rgba);
 
 struct TransferTable {
   float v0 = 0.f, v1 = 1.f;

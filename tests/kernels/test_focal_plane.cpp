@@ -4,6 +4,7 @@
 // keeps the vessel sharp along its length where the untilted lens keeps only a short piece sharp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -65,6 +66,48 @@ TEST(FocalPlane, ZeroTiltIsTheThesisLensBitForBit) {
   const auto b = test::render_scene(test::kSmallAngio,
                                     {"effects.dof=\"stochastic\"", "lens.tilt_x_deg=0.0", "lens.tilt_y_deg=0.0"});
   EXPECT_TRUE(test::bit_identical(a.image, b.image));
+}
+
+// The per-ray folded level (DepthBlur, what the rays use) against the circle of confusion computed step by step
+// (coc_pixels_tilted, then blur_level_from_coc): the same level everywhere, except a sample whose circle lies
+// within float rounding of a level boundary, which may take the neighbouring level.
+TEST(FocalPlane, FoldedDepthBlurLevelIsTheCircleOfConfusionsLevel) {
+  const Camera cam = axis_camera(640, 480, 40.f);
+  uint32_t state = 12345u;
+  auto uniform = [&](float lo, float hi) {
+    state = state * 1664525u + 1013904223u;
+    return lo + (hi - lo) * float(state >> 8) * (1.f / 16777216.f);
+  };
+  int differ = 0, total = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    LensParams lens;
+    lens.aperture_mm = uniform(0.5f, 300.f);
+    lens.focus_mm = uniform(50.f, 2000.f);
+    lens.half_range_mm = trial % 3 == 0 ? 0.f : uniform(0.f, 80.f);
+    lens.blur_scale = uniform(0.25f, 4.f);
+    lens.pixel_pitch = cam.pixel_pitch;
+    lens.n_max = 2 + trial % 40;
+    set_focal_plane_tilt(lens, trial % 2 ? uniform(-60.f, 60.f) : 0.f, trial % 4 == 1 ? uniform(-60.f, 60.f) : 0.f);
+    const int px = int(uniform(0.f, 639.f)), py = int(uniform(0.f, 479.f));
+    const float k = focus_depth_scale(lens, cam, px, py);
+    const DepthBlur folded = DepthBlur::make(lens, k, lens.band_scale);
+    for (int i = 0; i < 2000; ++i) {
+      const float Lp = uniform(1.f, 4000.f);
+      const float c = lens.blur_scale * coc_pixels_tilted(lens, Lp, k);
+      const int want = blur_level_from_coc(coc_pixels_tilted(lens, Lp, k), lens.blur_scale, lens.n_max);
+      const int got = folded.level(Lp);
+      ++total;
+      ASSERT_EQ(got, dof_blur_level(lens, Lp, k));
+      if (got == want) continue;
+      ++differ;
+      // Boundaries: c = m - 1/2 between levels m and m + 1, c = n_max, and c = 0 (the band's edge).
+      ASSERT_LE(std::abs(got - want), 1) << "Lp " << Lp << " c " << c;
+      const double to_boundary = std::min({std::fabs(double(c) + 0.5 - std::round(double(c) + 0.5)),
+                                           std::fabs(double(c) - double(lens.n_max)), std::fabs(double(c))});
+      EXPECT_LT(to_boundary, 1e-5 * std::max(1.0, double(c))) << "Lp " << Lp << " c " << c << " got " << got << " want " << want;
+    }
+  }
+  EXPECT_LT(differ, total / 10000 + 1) << differ << " of " << total << " samples changed level";
 }
 
 // The blur circle built the long way: the pixel's in-focus point F is where its chief ray meets the tilted

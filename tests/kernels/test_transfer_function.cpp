@@ -64,15 +64,20 @@ TEST(TransferFunction, NominalStepTableMatchesTheExponential) {
   TransferFunction tf;
   tf.materials.push_back({"m", {1, 0, 0}, {{0.f, 0.f}, {5.f, 0.9f}, {10.f, 0.2f}}, 1});
   TransferTable t = bake(tf, 0.f, 10.f, 256);
-  std::vector<float> alpha(t.rgb_sigma.size());
-  nominal_step_alphas(t, 0.7f, alpha.data());
+  std::vector<Vec4> rgba(t.rgb_sigma.size());
+  nominal_step_rgba(t, 0.7f, rgba.data());
   TransferTableView fast = t.view();
-  fast.alpha_nominal = alpha.data();
+  fast.rgba_nominal = rgba.data();
   fast.nominal_ds = 0.7f;
   for (float v = 0.f; v <= 10.f; v += 0.037f) {
     // Entries agree exactly; between entries the table interpolates opacity instead of extinction, which on a
-    // 256-entry table differs by far less than 8-bit display precision.
-    EXPECT_NEAR(classify(fast, v, 0.7f).a, classify(t.view(), v, 0.7f).a, 2e-3f) << v;
+    // 256-entry table differs by far less than 8-bit display precision. The colour is the same interpolation.
+    const Sample a = classify(fast, v, 0.7f), b = classify(t.view(), v, 0.7f);
+    EXPECT_NEAR(a.a, b.a, 2e-3f) << v;
+    EXPECT_EQ(a.c.x, b.c.x) << v;
+    EXPECT_EQ(a.c.y, b.c.y) << v;
+    EXPECT_EQ(a.c.z, b.c.z) << v;
+    EXPECT_EQ(a.blur, b.blur) << v;
   }
 }
 
