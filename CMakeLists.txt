@@ -13,6 +13,7 @@ option(FOCUSDVR_INPUT    "Hardware input drivers (hidapi, libevdev, libgpiod, li
 option(FOCUSDVR_STUDY    "Reader study mode and analyser (SQLite, Boost.Math)" ON)
 option(FOCUSDVR_TESTS    "GoogleTest suites" ON)
 option(FOCUSDVR_SANITIZE "Build with ASan and UBSan" OFF)
+set(FOCUSDVR_CUDA_MIN_BLOCKS "" CACHE STRING "Resident 128-thread blocks per SM the ray-cast kernels are fitted to (empty: no register cap)")
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -29,6 +29,9 @@ if(FOCUSDVR_CUDA)
   target_link_libraries(focusdvr_cuda PUBLIC focusdvr_kernels_common CUDA::cudart_static)
   target_compile_options(focusdvr_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo>)
   target_compile_definitions(focusdvr_cuda PUBLIC FOCUSDVR_HAVE_CUDA=1)
+  if(FOCUSDVR_CUDA_MIN_BLOCKS)
+    target_compile_definitions(focusdvr_cuda PRIVATE FDVR_RAYCAST_MIN_BLOCKS=${FOCUSDVR_CUDA_MIN_BLOCKS})
+  endif()
 endif()
 
 # focusdvr_core: what tools link: both backends behind make_renderer().

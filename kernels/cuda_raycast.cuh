@@ -57,8 +57,18 @@ FDVR_DECLARE_RAYCAST_LAUNCH(4, 1) FDVR_DECLARE_RAYCAST_LAUNCH(5, 0) FDVR_DECLARE
 
 constexpr int kBlockX = 16, kBlockY = 8;
 
+// Resident blocks per SM the compiler must fit the ray-cast kernels' registers to (CMake's
+// FOCUSDVR_CUDA_MIN_BLOCKS; unset: as many registers as the code wants). A frame is latency-bound, so more resident
+// warps hide more of each fetch, until spilled registers cost more than that wins: scripts/device/gpu-regcap.sh
+// measures it. (nvcc ignores -maxrregcount for kernels with launch bounds, so this is the way to cap them.)
+#ifdef FDVR_RAYCAST_MIN_BLOCKS
+#define FDVR_RAYCAST_BOUNDS __launch_bounds__(kBlockX * kBlockY, FDVR_RAYCAST_MIN_BLOCKS)
+#else
+#define FDVR_RAYCAST_BOUNDS __launch_bounds__(kBlockX * kBlockY)
+#endif
+
 template <KernelSampling K, bool Dof, bool Tfbb, bool Shade, bool CountStats>
-__global__ void __launch_bounds__(kBlockX * kBlockY)
+__global__ void FDVR_RAYCAST_BOUNDS
     raycast_kernel(RenderParams p, CudaSampler vol, TransferTableView tf, SamplingTables tabs, SkipGridView skip,
                    float4* frame, float4* sum, int accumulate, unsigned long long* counters, int perm_entries) {
   // The permutation seed S is read twice, dependently, at every blurred step: from shared memory those two loads
