@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# One device call: does capping the registers of the ray-cast kernels (more warps per SM to hide the texture
-# latency) make the DoF frames faster? Builds the bench three times (nvcc default, -maxrregcount=64, =48), checks
-# CPU against CUDA for each cap, then runs the same 1080p cells on the whole GPU and on 16 SMs with each build,
-# interleaved over two rounds. Carry .deps and .device-data. Results: $OUT/regcap.log and $OUT/regcap.tgz.
-# CAPS sets the builds (default: "default 64 48").
+# One device call: does fitting the ray-cast kernels to more resident blocks per SM (fewer registers, more warps to
+# hide the texture latency) make the frames faster, and how does this tree compare with an earlier one? Builds the
+# bench once per entry of CAPS (FOCUSDVR_CUDA_MIN_BLOCKS: "default" = no cap, else 8, 10, ... blocks of 128 threads;
+# nvcc ignores -maxrregcount for kernels with launch bounds, so this is the cap), plus BASE_SRC's bench when set,
+# checks CPU against CUDA for each cap, then runs the same cells with each build, interleaved over ROUNDS rounds.
+# Carry .deps and .device-data (and BASE_SRC's folder). Results: $OUT/regcap.log and $OUT/regcap.tgz.
+# CAPS (default "default 8 10"), ROUNDS (default 2), SIZES (default 1920x1080,512x512).
 set -uo pipefail
 OUT=${OUT:-out-regcap}
 mkdir -p "$OUT"
@@ -12,35 +14,56 @@ root=$(pwd)
 data=$root/.device-data
 t0=$(date +%s)
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
-caps=${CAPS:-"default 64 48"}
+caps=${CAPS:-"default 8 10"}
+sizes=${SIZES:-1920x1080,512x512}
+base_src=${BASE_SRC:-}
+configure() {  # configure SRC BUILD TESTS MIN_BLOCKS
+  cmake -S "$1" -B "$2" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFOCUSDVR_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
+    -DFOCUSDVR_DICOM=OFF -DFOCUSDVR_KIOSK=OFF -DFOCUSDVR_INPUT=OFF -DFOCUSDVR_STUDY=OFF -DFOCUSDVR_TESTS="$3" \
+    -DFOCUSDVR_CUDA_MIN_BLOCKS="$4" -DCMAKE_CUDA_FLAGS="-Xptxas=-v" -DFOCUSDVR_HEADERS_DIR="$root/.deps/include" \
+    -DCMAKE_PREFIX_PATH="$root/.deps" -DFOCUSDVR_GTEST_SOURCE_DIR="$root/.deps/googletest" \
+    -DFOCUSDVR_SHARED_DATA="$data" >/dev/null 2>&1
+}
 pids=()
+builds=""
 for cap in $caps; do
-  flags="-Xptxas=-v"
-  [ "$cap" != default ] && flags="$flags -maxrregcount=$cap"
-  (cmake -S . -B "build-cap-$cap" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFOCUSDVR_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
-     -DFOCUSDVR_DICOM=OFF -DFOCUSDVR_KIOSK=OFF -DFOCUSDVR_INPUT=OFF -DFOCUSDVR_STUDY=OFF -DFOCUSDVR_TESTS=ON \
-     -DCMAKE_CUDA_FLAGS="$flags" -DFOCUSDVR_HEADERS_DIR="$root/.deps/include" -DCMAKE_PREFIX_PATH="$root/.deps" \
-     -DFOCUSDVR_GTEST_SOURCE_DIR="$root/.deps/googletest" -DFOCUSDVR_SHARED_DATA="$data" >/dev/null 2>&1 &&
+  mb=$cap
+  [ "$cap" = default ] && mb=""
+  (configure . "build-cap-$cap" ON "$mb" &&
    cmake --build "build-cap-$cap" --target focusdvr-bench test_gpu_agreement -j16 >"/tmp/build-cap-$cap.log" 2>&1 ||
    echo "build $cap failed") &
   pids+=($!)
+  builds="$builds cap-$cap"
 done
+if [ -n "$base_src" ] && [ -d "$base_src" ]; then
+  (configure "$base_src" build-cap-base OFF "" &&
+   cmake --build build-cap-base --target focusdvr-bench -j16 >/tmp/build-cap-base.log 2>&1 || echo "build base failed") &
+  pids+=($!)
+  builds="$builds cap-base"
+fi
 # Only the builds: a bare `wait` would also wait for the tee of the log's process substitution, i.e. forever.
 wait "${pids[@]}"
 echo "built in $(($(date +%s) - t0)) s"
 for cap in $caps; do
-  echo "== cap $cap: registers / spills of the DoF variants"
-  grep -E "Used [0-9]+ registers" "/tmp/build-cap-$cap.log" | grep -oE "Used [0-9]+ registers" | sort | uniq -c | tr '\n' ';'
-  echo; grep -oE "[0-9]+ bytes spill stores" "/tmp/build-cap-$cap.log" | sort -n | uniq -c | tail -3 | tr '\n' ';'; echo
-  [ "$cap" != default ] && "build-cap-$cap/tests/kernels/test_gpu_agreement" 2>&1 | grep -E "PASSED|FAILED" | head -3
+  echo "== cap $cap: registers / spill stores of the ray-cast variants"
+  grep -E "Compiling entry|Used [0-9]+ registers|spill stores" "/tmp/build-cap-$cap.log" \
+    | grep -A2 "raycast_kernel" | grep -oE "KernelSamplingE[0-9]E(Lb[01]E)+|[0-9]+ bytes spill stores|Used [0-9]+ registers" \
+    | paste - - - | sort -u | head -40
+  timeout 240 "build-cap-$cap/tests/kernels/test_gpu_agreement" 2>&1 | grep -E "PASSED|FAILED" | head -8
 done
-for round in 1 2; do
-  for cap in $caps; do
-    echo "== round $round, cap $cap"
-    "build-cap-$cap/app/bench/focusdvr-bench" --data "$data" --backends cuda,cuda-sm16 --scenes ct-angio-avm,phantom-large \
-      --sizes 1920x1080 --methods full-focus,stochastic,full-pipeline --texture-ceiling none --repeats 5 --quiet \
-      --out "$OUT/r$round-$cap" >/dev/null 2>&1
-    grep -E "^\| [a-z]" "$OUT/r$round-$cap/report.md" | grep -E "full-focus|stochastic|full-pipeline" | cut -d'|' -f2,3,6,9 | head -12
+for round in $(seq 1 "${ROUNDS:-2}"); do
+  for b in $builds; do
+    echo "== round $round, $b"
+    timeout 200 "build-$b/app/bench/focusdvr-bench" --data "$data" --backends cuda --scenes phantom-thesis,ct-angio-avm,phantom-large \
+      --sizes "$sizes" --methods full-focus,stochastic,full-pipeline --texture-ceiling none --repeats 5 --quiet \
+      --set quality.empty_space_skipping=false --out "$OUT/r$round-$b-skipoff" >/dev/null 2>&1
+    timeout 200 "build-$b/app/bench/focusdvr-bench" --data "$data" --backends cuda --scenes phantom-thesis,ct-angio-avm,phantom-large \
+      --sizes "$sizes" --methods full-focus,stochastic,full-pipeline --texture-ceiling none --repeats 5 --quiet \
+      --out "$OUT/r$round-$b-skipon" >/dev/null 2>&1
+    for sk in skipoff skipon; do
+      echo "-- $sk"
+      grep -E "^\| [a-z]" "$OUT/r$round-$b-$sk/report.md" | grep -E "full-focus|stochastic|full-pipeline" | cut -d'|' -f2,4,6,9 | head -24
+    done
   done
 done
 tar -C "$OUT" -czf "$OUT/regcap.tgz" $(cd "$OUT" && ls -d r*-*) && rm -rf "$OUT"/r*-*
