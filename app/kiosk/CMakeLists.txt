@@ -24,7 +24,7 @@ add_custom_command(OUTPUT ${bindings_cpp}
 add_library(focusdvr_kiosk_core STATIC
   controls.cpp script.cpp kiosk_config.cpp state_file.cpp adaptive_quality.cpp focus_tools.cpp view_state.cpp
   keyboard_mouse.cpp platform_report.cpp first_run_scene.cpp default_bindings.cpp view_model.cpp input_pump.cpp
-  rocking.cpp browser_model.cpp binding_help.cpp ${bindings_cpp})
+  rocking.cpp browser_model.cpp binding_help.cpp skip_choice.cpp ${bindings_cpp})
 target_include_directories(focusdvr_kiosk_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(focusdvr_kiosk_core PUBLIC focusdvr_scene focusdvr_kms_select focusdvr_headers focusdvr_os
                       focusdvr_dicom_names focusdvr_image_io)

@@ -1,6 +1,7 @@
 // The frame renderer: from a FrameRequest to an image in the presenter's texture. It owns the Renderer, the
 // transfer-table cache (re-baked only when the request's table key changes), adaptive quality (the internal
-// resolution and step while the view moves) and the frame transfer (zero-copy or upload, frame_transfer.h).
+// resolution and step while the view moves), the "auto" empty-space skipping choice (skip_choice.h) and the frame
+// transfer (zero-copy or upload, frame_transfer.h).
 #pragma once
 
 #include <functional>
@@ -9,6 +10,7 @@
 
 #include "adaptive_quality.h"
 #include "frame_transfer.h"
+#include "skip_choice.h"
 #include "kernels/renderer.h"
 #include "kernels/transfer_function.h"
 #include "kernels/volume.h"
@@ -57,6 +59,7 @@ class FrameRenderer {
   std::unique_ptr<Renderer> renderer_;
   std::unique_ptr<FrameTransfer> transfer_;
   AdaptiveQuality quality_;
+  SkipChoice skip_choice_;
   TransferTable table_;
   std::string table_key_;
   Runner runner_;

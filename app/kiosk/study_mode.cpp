@@ -49,7 +49,12 @@ Scene parse_case_scene(const study::Case& c, const std::string& study_path, cons
   std::string origin;
   const std::string text = case_scene_text(c, study_path, &origin);
   if (c.scene_file.empty()) origin = study_path;
-  return parse_scene_text(apply_overrides(text, overrides), origin);
+  Scene s = parse_scene_text(apply_overrides(text, overrides), origin);
+  // Every reader sees the same stimulus: "auto" skipping would pick per machine and per frame which steps the
+  // stochastic methods draw their kernel points on (the same statistics, other noise), so a case skips or not as
+  // a fixed choice.
+  if (s.quality.empty_space_skipping == SkipMode::Auto) s.quality.empty_space_skipping = SkipMode::On;
+  return s;
 }
 
 // Before a reader starts: every case's scene parses and names a volume that is there. A study whose scans

@@ -120,7 +120,8 @@ std::string scene_to_toml(const Scene& s, const std::string& relative_to_dir, bo
   quality.insert("seed", std::int64_t(s.quality.seed));
   quality.insert("frames", s.quality.frames);
   quality.insert("jitter", s.quality.jitter);
-  quality.insert("empty_space_skipping", s.quality.empty_space_skipping);
+  if (s.quality.empty_space_skipping == SkipMode::Auto) quality.insert("empty_space_skipping", "auto");
+  else quality.insert("empty_space_skipping", s.quality.empty_space_skipping == SkipMode::On);
   quality.insert("cpu_caster", s.quality.cpu_caster);
   root.insert("quality", quality);
 

@@ -68,6 +68,12 @@ struct EffectsSpec {
   Vec3 background{0, 0, 0};
 };
 
+// quality.empty_space_skipping: true, false or "auto". Skipping never changes a deterministic image, only its
+// time, and which way is faster depends on the scene and the image size (a dense scan drawn small loses time to the
+// brick look-ups). "auto" lets a tool that renders many frames time both ways and keep the faster
+// (app/kiosk/skip_choice.h); a one-shot render takes it as true.
+enum class SkipMode { Off, On, Auto };
+
 struct QualitySpec {
   int width = 512, height = 512;
   float step_mm = 0.5f;
@@ -76,7 +82,7 @@ struct QualitySpec {
   uint32_t seed = 1;
   int frames = 1;           // progressive frames averaged for a still image
   bool jitter = true;
-  bool empty_space_skipping = true;  // jump over bricks the TF makes fully transparent (image unchanged)
+  SkipMode empty_space_skipping = SkipMode::Auto;  // jump over bricks the TF makes fully transparent (image unchanged)
   std::string cpu_caster = "simd";   // CPU full focus: "simd" (packet caster) or "reference" (per-pixel caster)
 };
 

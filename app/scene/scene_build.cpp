@@ -193,7 +193,7 @@ RenderParams build_render_params(const Scene& s, const Volume& v) {
     p.max_steps = int(std::min(1.0e8, double(p.max_steps) + 4.0 * double(p.blur_margin_index * min_spacing) / double(p.step_mm)));
   }
   if (std::max(n_dof, n_tfbb) > 1) p.blur_reach_index = reach_index(std::max(n_dof, n_tfbb));
-  p.empty_space_skipping = s.quality.empty_space_skipping;
+  p.empty_space_skipping = s.quality.empty_space_skipping != SkipMode::Off;  // "auto": on, unless a tool times it
   p.cpu_reference_path = s.quality.cpu_caster == "reference";
   return p;
 }

@@ -168,7 +168,14 @@ void parse_quality(TomlReader r, QualitySpec& q) {
   q.seed = uint32_t(r.integer("seed", int(q.seed), 0, 2147483647));
   q.frames = r.integer("frames", q.frames, 1, 1 << 16);
   q.jitter = r.boolean("jitter", q.jitter);
-  q.empty_space_skipping = r.boolean("empty_space_skipping", q.empty_space_skipping);
+  if (r.has("empty_space_skipping")) {
+    if (r.is_bool("empty_space_skipping"))
+      q.empty_space_skipping = r.boolean("empty_space_skipping", true) ? SkipMode::On : SkipMode::Off;
+    else if (r.is_string("empty_space_skipping") && r.string("empty_space_skipping", "") == "auto")
+      q.empty_space_skipping = SkipMode::Auto;
+    else
+      r.fail("empty_space_skipping", "must be true, false or \"auto\"");
+  }
   q.cpu_caster = r.choice("cpu_caster", q.cpu_caster, {"simd", "reference"});
   r.finish();
 }

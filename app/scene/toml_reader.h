@@ -19,6 +19,14 @@ class TomlReader {
       : t_(table), prefix_(std::move(prefix)), origin_(std::move(origin)) {}
 
   bool has(const std::string& key) const { return t_.contains(key); }
+  bool is_bool(const std::string& key) const {
+    const toml::node* n = t_.get(key);
+    return n && n->is_boolean();
+  }
+  bool is_string(const std::string& key) const {
+    const toml::node* n = t_.get(key);
+    return n && n->is_string();
+  }
   bool is_array(const std::string& key) const {
     const toml::node* n = t_.get(key);
     return n && n->is_array();

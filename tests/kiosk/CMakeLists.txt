@@ -6,7 +6,7 @@ focusdvr_add_test(test_kiosk
   test_controls.cpp test_script.cpp test_kms_select.cpp test_kiosk_config.cpp test_quality_focus.cpp
   test_kiosk_runs.cpp test_present.cpp test_kiosk_replay.cpp test_kiosk_default_devices.cpp test_sample_window.cpp
   test_console_lock.cpp test_kiosk_watchdog.cpp test_kiosk_still_view.cpp child_process.cpp test_rocking.cpp
-  test_focus_along.cpp test_browser_model.cpp test_kiosk_messages.cpp
+  test_focus_along.cpp test_browser_model.cpp test_kiosk_messages.cpp test_skip_choice.cpp
   ${CMAKE_SOURCE_DIR}/app/kiosk/study_layout.cpp)
 target_include_directories(test_kiosk PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_kiosk PRIVATE focusdvr_kiosk_core focusdvr_image_io)

@@ -68,6 +68,24 @@ TEST(SceneFormat, OutOfRangeAndMistypedValuesNameTheKey) {
   EXPECT_THAT(error_of(kTiny, {"novalue"}), HasSubstr("dotted.key=value"));
 }
 
+TEST(SceneFormat, EmptySpaceSkippingIsTrueFalseOrAuto) {
+  auto mode = [](const std::vector<std::string>& o) {
+    return parse_scene_text(apply_overrides(kTiny, o), "scene.toml").quality.empty_space_skipping;
+  };
+  EXPECT_EQ(mode({}), SkipMode::Auto);
+  EXPECT_EQ(mode({"quality.empty_space_skipping=true"}), SkipMode::On);
+  EXPECT_EQ(mode({"quality.empty_space_skipping=false"}), SkipMode::Off);
+  EXPECT_EQ(mode({"quality.empty_space_skipping=\"auto\""}), SkipMode::Auto);
+  EXPECT_THAT(error_of(kTiny, {"quality.empty_space_skipping=sometimes"}), HasSubstr("quality.empty_space_skipping"));
+  EXPECT_THAT(error_of(kTiny, {"quality.empty_space_skipping=1"}), HasSubstr("must be true, false or \"auto\""));
+  // A one-shot render has nothing to time: "auto" skips, as true does; false does not.
+  Scene s = parse_scene_text(kTiny, "scene.toml");
+  Volume v = load_scene_volume(s);
+  EXPECT_TRUE(build_render_params(s, v).empty_space_skipping);
+  s.quality.empty_space_skipping = SkipMode::Off;
+  EXPECT_FALSE(build_render_params(s, v).empty_space_skipping);
+}
+
 TEST(SceneFormat, OverridesReachEveryKey) {
   Scene s = parse_scene_text(apply_overrides(kTiny, {"effects.dof=stochastic", "lens.aperture_mm=12.5",
                                                      "camera.target=[1, 2, 3]", "tf.blur.bone=7"}),
