@@ -72,6 +72,21 @@ def main():
                "stochastic_over_full_kernel", "reported (thesis 268x at mean n^2 about 535)", lambda v: "%.1fx" % v,
                lambda v: True)
 
+    # "auto" skipping (app/kiosk/skip_choice.h) keeps whichever way is faster for each kind of frame: what it
+    # picks for each cell timed both ways in this sitting.
+    on, off = load(os.path.join(root, "skip-on")), load(os.path.join(root, "skip-off"))
+    if on and off:
+        for c in on["cells"]:
+            if c["method"] in ("fetch-only", "full-kernel") or c["backend"] != "cuda":
+                continue
+            o = cell(off, c["scene"], c["backend"], size(c["image"]), c["method"])
+            if o is None:
+                continue
+            keep = "on" if c["ms_median"] <= o["ms_median"] else "off"
+            row(rows, "empty-space skipping \"auto\" keeps", "%s %s %s" % (c["scene"], size(c["image"]), c["method"]),
+                "%s: on %.2f ms, off %.2f ms" % (keep, c["ms_median"], o["ms_median"]), "the faster way", True,
+                c["device"])
+
     micro = load(os.path.join(root, "micro"))
     if micro is None:
         missing.append("1080p frame times, ceiling and 16-SM proxy (micro/)")
