@@ -159,12 +159,14 @@ static uint64_t TracePacket(const PacketFrame& f, const LaneRays& L) {
 
   for (;;) {
     const VF sk = hn::Add(kf, s);
-    const VF ta = hn::Max(hn::Mul(hn::Add(sk, shift), step), t0);
-    const VF tb = hn::Min(hn::Mul(hn::Add(hn::Add(kf, hn::Add(s, one)), shift), step), t1);
+    const VF ga = hn::Mul(hn::Add(sk, shift), step), gb = hn::Mul(hn::Add(hn::Add(kf, hn::Add(s, one)), shift), step);
+    const VF ta = hn::Max(ga, t0), tb = hn::Min(gb, t1);
     alive = hn::And(hn::AndNot(hn::Ge(ta, tend), alive), hn::Lt(s, max_s));
     if (hn::AllFalse(d, alive)) break;
     auto valid = hn::And(alive, hn::Gt(tb, ta));
-    const VF ds = hn::Sub(tb, ta), t = hn::Mul(half, hn::Add(ta, tb));
+    // An unclipped segment is one whole step (raycast.h says why); only the ray's clipped ends keep their length.
+    const auto unclipped = hn::And(hn::Eq(ta, ga), hn::Eq(tb, gb));
+    const VF ds = hn::IfThenElse(unclipped, step, hn::Sub(tb, ta)), t = hn::Mul(half, hn::Add(ta, tb));
     const VF x = hn::Add(ox, hn::Mul(dx, t)), y = hn::Add(oy, hn::Mul(dy, t)), z = hn::Add(oz, hn::Mul(dz, t));
 
     // Empty-space skipping: a lane past the end of its last visible brick looks its brick up; in an empty

@@ -49,7 +49,7 @@ static bool reaches_zero(const TransferTableView& tf, float a, float b) {
   const int i0 = std::max(0, int(std::ceil((a - tf.v0) * tf.inv_dv)));
   const int i1 = std::min(tf.size - 1, int(std::floor((b - tf.v0) * tf.inv_dv)));
   for (int i = i0; i <= i1; ++i)
-    if (tf.rgba_nominal[i].w == 0.f) return true;
+    if (nominal_alpha(tf.rgba_nominal[i].w) == 0.f) return true;
   return false;
 }
 

@@ -58,6 +58,7 @@ struct KernelWindow {
   uint32_t q = 0;   // ((t + 1) * p) mod n^2, kept incrementally
   uint32_t pm = 0;  // p mod n^2
   uint32_t r2m = 0; // r2 mod n^2
+  float inv_n = 1.f;  // 1 / float(n), for kernel_offset
 
   // Returns the element (0..n^2-1) for the next step at kernel size n_new, opening a new window when the
   // previous one is full or the kernel size changed (the rest of the old window is abandoned). The moduli are
@@ -66,6 +67,7 @@ struct KernelWindow {
   FDVR_HD FDVR_INLINE int next(int n_new, Mwc& rng, const SamplingTables& tabs) {
     if (n_new != n || uint32_t(t) >= nn) {
       n = n_new;
+      inv_n = 1.f / float(n_new);
       nn = uint32_t(n_new * n_new);
       t = 0;
       pm = tabs.P[rng.next() % uint32_t(kPrimeCount)] % nn;
@@ -79,7 +81,7 @@ struct KernelWindow {
     ++t;
     return tabs.S[idx];
   }
-  FDVR_HD void close() { n = 1; t = 0; nn = 1; }
+  FDVR_HD void close() { n = 1; t = 0; nn = 1; inv_n = 1.f; }
 };
 
 // The warp-coherent variant of the windows (a bench method of its own, "stochastic-coherent"): every ray of one pixel
@@ -94,6 +96,7 @@ struct CoherentWindow {
   int g_last = -2147483647;
   uint32_t nn = 1, w = 0, q = 0, pm = 0, r2m = 0;
   int k = 0;
+  float inv_n = 1.f;  // 1 / float(n), for kernel_offset
 
   FDVR_HD FDVR_INLINE int next(int n_new, int g, uint32_t tile_seed, const SamplingTables& tabs) {
     const uint32_t nnew = uint32_t(n_new * n_new);
@@ -110,6 +113,7 @@ struct CoherentWindow {
     } else {
       // After a jump or a change of size: the window of g from scratch (floor division, g may be negative).
       n = n_new;
+      inv_n = 1.f / float(n_new);
       nn = nnew;
       int kk = g >= 0 ? g / int(nnew) : -((-g + int(nnew) - 1) / int(nnew));
       k = kk;

@@ -103,18 +103,21 @@ FDVR_HD FDVR_INLINE Sample classify(const TransferTableView& tf, float v, float 
   if (i > tf.size - 2) i = tf.size - 2;
   float w = f - float(i);
   Sample s;
-  if (ds == tf.nominal_ds) {
-    // The common full-length step: colour and opacity from the frame's own table, two loads in all.
-    const Vec4 e0 = load_entry(tf.rgba_nominal, i), e1 = load_entry(tf.rgba_nominal, i + 1);
-    s.c = {lerpf(e0.x, e1.x, w), lerpf(e0.y, e1.y, w), lerpf(e0.z, e1.z, w)};
-    s.a = lerpf(e0.w, e1.w, w);
-  } else {
-    const Vec4 e0 = load_entry(tf.rgb_sigma, i), e1 = load_entry(tf.rgb_sigma, i + 1);
-    s.c = {lerpf(e0.x, e1.x, w), lerpf(e0.y, e1.y, w), lerpf(e0.z, e1.z, w)};
-    float sigma = lerpf(e0.w, e1.w, w);
-    s.a = -expm1f(-sigma * ds);  // 1 - exp(-sigma ds): in [0, 1] for any sigma * ds, however stiff
-  }
   s.blur = tf.blur[w < 0.5f ? i : i + 1];
+  if (ds == tf.nominal_ds) {
+    // The common full-length step: colour and opacity from the frame's own table, two loads in all, unless this
+    // pair of entries is marked for the exponential (transfer_function.h, rgba_nominal).
+    const Vec4 e0 = load_entry(tf.rgba_nominal, i), e1 = load_entry(tf.rgba_nominal, i + 1);
+    if (!(e0.w < 0.f)) {
+      s.c = {lerpf(e0.x, e1.x, w), lerpf(e0.y, e1.y, w), lerpf(e0.z, e1.z, w)};
+      s.a = lerpf(e0.w, nominal_alpha(e1.w), w);
+      return s;
+    }
+  }
+  const Vec4 e0 = load_entry(tf.rgb_sigma, i), e1 = load_entry(tf.rgb_sigma, i + 1);
+  s.c = {lerpf(e0.x, e1.x, w), lerpf(e0.y, e1.y, w), lerpf(e0.z, e1.z, w)};
+  float sigma = lerpf(e0.w, e1.w, w);
+  s.a = -expm1f(-sigma * ds);  // 1 - exp(-sigma ds): in [0, 1] for any sigma * ds, however stiff
   return s;
 }
 
@@ -169,14 +172,17 @@ FDVR_HD FDVR_INLINE Sample sample_at(const RenderParams& p, const Sampler& vol, 
 // (e / n, e % n) lies on the ray of pixel (x + i - (n-1)/2, y + j - (n-1)/2) where it crosses the plane through A'
 // parallel to the image plane. `pr`/`pu` are one pixel of offset along the image's right/up axes at A's depth.
 // The central reflection E' of C' = A' + offset is A' - offset.
-FDVR_HD FDVR_INLINE Vec3 kernel_offset(int e, int n, Vec3 pr, Vec3 pu) {
+// inv_n = 1 / float(n), which the callers keep per window (a correctly rounded reciprocal is a handful of GPU
+// instructions on every blurred step otherwise).
+FDVR_HD FDVR_INLINE Vec3 kernel_offset(int e, int n, float inv_n, Vec3 pr, Vec3 pu) {
   float half = 0.5f * float(n - 1);
   // e / n through a float reciprocal: exact for e < 64^2 (the quotient's fraction is >= 1/(2n) from an
   // integer, far above float error) and much cheaper than an integer division on the GPU.
-  int i = int((float(e) + 0.5f) * (1.f / float(n)));
+  int i = int((float(e) + 0.5f) * inv_n);
   int j = e - i * n;
   return pr * (float(i) - half) + pu * (half - float(j));
 }
+FDVR_HD FDVR_INLINE Vec3 kernel_offset(int e, int n, Vec3 pr, Vec3 pu) { return kernel_offset(e, n, 1.f / float(n), pr, pu); }
 
 // Bricks a DoF kernel can reach over a stretch of ray whose ends have kernel sizes n_a and n_b, the far end at
 // camera depth Lp_far. n over the stretch is largest at one of its ends (the CoC falls towards the focus band and
@@ -267,10 +273,15 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
     // segments share their boundary float exactly and the lengths telescope to t1 - t0 even 10^4 steps out.
     const float shift = jitter - 0.5f;
     for (int s = 0; s < p.max_steps; ++s) {
-      float ta = maxf((kf + float(s) + shift) * step, ray.t0), tb = minf((kf + float(s + 1) + shift) * step, ray.t1);
+      const float ga = (kf + float(s) + shift) * step, gb = (kf + float(s + 1) + shift) * step;
+      const float ta = maxf(ga, ray.t0), tb = minf(gb, ray.t1);
       if (ta >= t_end) break;
       if (!(tb > ta)) continue;
-      float ds = tb - ta, t = 0.5f * (ta + tb);
+      // A segment the ray's ends do not clip is one whole step: its float length gb - ga differs from the step
+      // only by the rounding of its two boundaries (so it almost never equals it), and taking the step itself
+      // lets it use the frame's per-step opacity table instead of an exponential. The lengths still add up to
+      // t1 - t0 to within the rounding of the two outermost boundaries.
+      const float ds = (ta == ga && tb == gb) ? step : tb - ta, t = 0.5f * (ta + tb);
       Vec3 x = ray.origin_i + ray.dir_i * t;
       // DoF alone knows the blur level from the depth before fetching anything.
       constexpr bool kDepthOnly = kBlur && Dof && !Tfbb;
@@ -336,7 +347,7 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
         if (cb > ca) {
           const Vec3 xc = ray.origin_i + ray.dir_i * (0.5f * (ca + cb));
           if (!shell || brick_distance(skip, xc) == 0)
-            centre = sample_at<Sampler, Shade, CountStats, !kBlur>(p, vol, tf, xc, cb - ca, cnt);
+            centre = sample_at<Sampler, Shade, CountStats, !kBlur>(p, vol, tf, xc, centre_clipped ? cb - ca : ds, cnt);
         }
       }
       Sample out = centre;
@@ -351,9 +362,10 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
           if constexpr (K == KernelSampling::FullKernel) {
             Vec3 csum{0, 0, 0};
             float asum = 0.f;
+            const float inv_n = 1.f / float(n);
             for (int j = 0; j < n; ++j)
               for (int i = 0; i < n; ++i) {
-                Vec3 xk = x + kernel_offset(i * n + j, n, pr, pu);
+                Vec3 xk = x + kernel_offset(i * n + j, n, inv_n, pr, pu);
                 if constexpr (CountStats) ++cnt.kernel_fetches;
                 Sample sk = sample_or_empty(xk, ds);
                 csum = csum + sk.c;
@@ -364,10 +376,18 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
             out.a = asum * inv;
           } else {
             int e;
-            if constexpr (K == KernelSampling::Random) e = int(rng.next() % uint32_t(n * n));
-            else if constexpr (K == KernelSampling::StochasticCoherent) e = coherent.next(n, int(kf) + s, tile_seed, tabs);
-            else e = window.next(n, rng, tabs);
-            Vec3 off = kernel_offset(e, n, pr, pu);
+            float inv_n;
+            if constexpr (K == KernelSampling::Random) {
+              e = int(rng.next() % uint32_t(n * n));
+              inv_n = 1.f / float(n);
+            } else if constexpr (K == KernelSampling::StochasticCoherent) {
+              e = coherent.next(n, int(kf) + s, tile_seed, tabs);
+              inv_n = coherent.inv_n;
+            } else {
+              e = window.next(n, rng, tabs);
+              inv_n = window.inv_n;
+            }
+            Vec3 off = kernel_offset(e, n, inv_n, pr, pu);
             if constexpr (CountStats) ++cnt.kernel_fetches;
             if constexpr (K == KernelSampling::StochasticNoReflection) {
               const Sample s1 = sample_or_empty(x + off, ds);

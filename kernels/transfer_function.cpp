@@ -13,9 +13,18 @@ float mapped_value(const TransferFunction& tf, float value) {
 }  // namespace
 
 void nominal_step_rgba(const TransferTable& t, float ds, Vec4* rgba) {
-  for (size_t i = 0; i < t.rgb_sigma.size(); ++i) {
+  const size_t n = t.rgb_sigma.size();
+  for (size_t i = 0; i < n; ++i) {
     const Vec4 e = t.rgb_sigma[i];
     rgba[i] = {e.x, e.y, e.z, float(-std::expm1(-double(e.w) * double(ds)))};
+  }
+  // Between entries the extinction is linear in the value, so the opacity f = 1 - exp(-sigma ds) against the
+  // lerp of its two end values errs by at most (d sigma ds)^2 / 8 max |f''| / ds^2 = (d sigma ds)^2 / 8
+  // exp(-sigma_min ds).
+  for (size_t i = 0; i + 1 < n; ++i) {
+    const double s0 = t.rgb_sigma[i].w, s1 = t.rgb_sigma[i + 1].w, d = std::fabs(s1 - s0) * double(ds);
+    const double bound = d * d / 8.0 * std::exp(-std::min(s0, s1) * double(ds));
+    if (!(bound <= kNominalAlphaError)) rgba[i].w = -1.f - rgba[i].w;
   }
 }
 

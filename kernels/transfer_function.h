@@ -39,12 +39,22 @@ struct TransferTableView {
   float v0 = 0.f, inv_dv = 1.f;
   // Per entry: the colour and the opacity 1 - exp(-sigma * nominal_ds) of the frame's step, so the common
   // full-length step needs no exponential and one table; the clipped first and last segments of a ray compute
-  // theirs from sigma.
+  // theirs from sigma. Opacity interpolated between two entries is within kNominalAlphaError of the exponential
+  // of the interpolated extinction, except where the extinction changes too fast between them (a steep ramp, a
+  // jump to opaque): there entry i's opacity is stored as -1 - alpha, and such a pair takes the exponential.
   const Vec4* rgba_nominal = nullptr;
   float nominal_ds = -1.f;
 };
 
-// Fills `rgba` (one entry per table entry) with each entry's colour and its opacity for steps of length ds.
+// Largest per-step opacity error the interpolated table may make (see rgba_nominal): a thousandth of a display
+// quantum, so even a thousand steps on one ray stay below one.
+constexpr double kNominalAlphaError = 4e-6;
+
+// An rgba_nominal entry's opacity, whether or not it marks its pair for the exponential.
+FDVR_HD FDVR_INLINE float nominal_alpha(float stored) { return stored < 0.f ? -stored - 1.f : stored; }
+
+// Fills `rgba` (one entry per table entry) with each entry's colour and its opacity for steps of length ds, each pair
+// whose interpolated opacity could be off by more than kNominalAlphaError marked (see rgba_nominal).
 void nominal_step_rgba(const struct TransferTable& t, float ds, Vec4* rgba);
 
 struct TransferTable {

@@ -61,24 +61,35 @@ namespace fdvr {
 namespace {
 
 TEST(TransferFunction, NominalStepTableMatchesTheExponential) {
-  TransferFunction tf;
-  tf.materials.push_back({"m", {1, 0, 0}, {{0.f, 0.f}, {5.f, 0.9f}, {10.f, 0.2f}}, 1});
-  TransferTable t = bake(tf, 0.f, 10.f, 256);
-  std::vector<Vec4> rgba(t.rgb_sigma.size());
-  nominal_step_rgba(t, 0.7f, rgba.data());
-  TransferTableView fast = t.view();
-  fast.rgba_nominal = rgba.data();
-  fast.nominal_ds = 0.7f;
-  for (float v = 0.f; v <= 10.f; v += 0.037f) {
-    // Entries agree exactly; between entries the table interpolates opacity instead of extinction, which on a
-    // 256-entry table differs by far less than 8-bit display precision. The colour is the same interpolation.
-    const Sample a = classify(fast, v, 0.7f), b = classify(t.view(), v, 0.7f);
-    EXPECT_NEAR(a.a, b.a, 2e-3f) << v;
-    EXPECT_EQ(a.c.x, b.c.x) << v;
-    EXPECT_EQ(a.c.y, b.c.y) << v;
-    EXPECT_EQ(a.c.z, b.c.z) << v;
-    EXPECT_EQ(a.blur, b.blur) << v;
-  }
+  // The per-step table interpolates opacity where the exponential of the interpolated extinction would: within
+  // kNominalAlphaError on every value, for smooth and steep ramps, a jump to opaque, coarse and fine tables and
+  // short and long steps (the pairs where interpolation would err more are marked and take the exponential).
+  TransferFunction smooth;
+  smooth.materials.push_back({"m", {1, 0, 0}, {{0.f, 0.f}, {5.f, 0.9f}, {10.f, 0.2f}}, 1});
+  TransferFunction steep;
+  steep.materials.push_back({"ramp", {0, 1, 0}, {{2.f, 0.f}, {2.05f, 0.95f}, {6.f, 0.95f}, {6.01f, 0.f}}, 1});
+  steep.materials.push_back({"opaque", {0, 0, 1}, {{7.f, 0.f}, {7.001f, 1.f}, {10.f, 1.f}}, 1});
+  int marked_total = 0;
+  for (const TransferFunction* tf : {&smooth, &steep})
+    for (int size : {2, 256, 4096})
+      for (float ds : {0.05f, 0.7f, 3.f}) {
+        TransferTable t = bake(*tf, 0.f, 10.f, size);
+        std::vector<Vec4> rgba(t.rgb_sigma.size());
+        nominal_step_rgba(t, ds, rgba.data());
+        for (const Vec4& e : rgba) marked_total += e.w < 0.f;
+        TransferTableView fast = t.view();
+        fast.rgba_nominal = rgba.data();
+        fast.nominal_ds = ds;
+        for (float v = 0.f; v <= 10.f; v += 0.00731f) {
+          const Sample a = classify(fast, v, ds), b = classify(t.view(), v, ds);
+          ASSERT_NEAR(a.a, b.a, kNominalAlphaError + 2e-7) << "v " << v << " size " << size << " ds " << ds;
+          ASSERT_EQ(a.c.x, b.c.x) << v;
+          ASSERT_EQ(a.c.y, b.c.y) << v;
+          ASSERT_EQ(a.c.z, b.c.z) << v;
+          ASSERT_EQ(a.blur, b.blur) << v;
+        }
+      }
+  EXPECT_GT(marked_total, 0) << "the steep ramps and the jump must mark some pairs";
 }
 
 }  // namespace
