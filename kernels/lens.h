@@ -75,11 +75,7 @@ struct DepthBlur {
     if (!(Lp > 0.f)) return n_max;  // at or behind the lens (and NaN): the limit Lp -> 0+
     const float excess = fabsf(k * Lp - focus) - band;
     if (!(excess > 0.f)) return 1;
-    const float c = scale * excess / Lp;
-    if (!(c < float(n_max))) return n_max;  // also +inf and NaN
-    if (!(c > 0.f)) return 1;
-    const int n = 1 + int(c + 0.5f);
-    return n > n_max ? n_max : n;
+    return blur_level_from_coc(scale * excess / Lp, 1.f, n_max);  // blur_scale is in `scale` already
   }
 };
 

@@ -182,7 +182,6 @@ FDVR_HD FDVR_INLINE Vec3 kernel_offset(int e, int n, float inv_n, Vec3 pr, Vec3 
   int j = e - i * n;
   return pr * (float(i) - half) + pu * (half - float(j));
 }
-FDVR_HD FDVR_INLINE Vec3 kernel_offset(int e, int n, Vec3 pr, Vec3 pu) { return kernel_offset(e, n, 1.f / float(n), pr, pu); }
 
 // Bricks a DoF kernel can reach over a stretch of ray whose ends have kernel sizes n_a and n_b, the far end at
 // camera depth Lp_far. n over the stretch is largest at one of its ends (the CoC falls towards the focus band and
@@ -252,16 +251,17 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
     // its own brick: one whose brick is empty has opacity exactly 0 and the empty-space colour, so it needs no
     // fetch and no TF lookup, and the image does not change.
     bool shell = false;
+    auto fetchable = [&](Vec3 xs) { return !(shell && brick_distance(skip, xs) > 0) && inside_visible(p, xs); };
     auto sample_or_empty = [&](Vec3 xs, float dss) -> Sample {
-      if (shell && brick_distance(skip, xs) > 0) return empty_sample(p);
-      return sample_at<Sampler, Shade, CountStats>(p, vol, tf, xs, dss, cnt);
+      if (!fetchable(xs)) return empty_sample(p);
+      if constexpr (CountStats) ++cnt.fetches;
+      return finish_sample<Sampler, Shade>(p, vol, tf, xs, vol.sample(xs), dss);
     };
     // The two points of a centrally reflected step, exactly as two sample_or_empty calls would take them, but
     // both fetches are issued before either is classified: a GPU thread then waits out one texture latency per
     // step instead of two in a row.
     auto sample_pair = [&](Vec3 xa, Vec3 xb, float dss, Sample& sa, Sample& sb) {
-      const bool fa = !(shell && brick_distance(skip, xa) > 0) && inside_visible(p, xa);
-      const bool fb = !(shell && brick_distance(skip, xb) > 0) && inside_visible(p, xb);
+      const bool fa = fetchable(xa), fb = fetchable(xb);
       float va = 0.f, vb = 0.f;
       if (fa) va = vol.sample(xa);
       if (fb) vb = vol.sample(xb);

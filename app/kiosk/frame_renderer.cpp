@@ -12,9 +12,9 @@ namespace fdvr {
 namespace {
 // The kind of frame whose skipping choice is kept (skip_choice.h): the variant and transfer function decide what
 // can be skipped, and the work (pixels per step factor) in steps of sqrt(2) how much the brick look-ups cost.
-std::string skip_key(const RenderParams& p, const std::string& table_key, double work) {
+std::string skip_key(const KernelVariant& variant, const std::string& table_key, double work) {
   const int size_class = int(std::lround(2.0 * std::log2(std::max(work, 1.0))));
-  return select_variant(p).name() + "|" + table_key + "|" + std::to_string(size_class);
+  return variant.name() + "|" + table_key + "|" + std::to_string(size_class);
 }
 }  // namespace
 
@@ -40,14 +40,15 @@ RenderedFrame FrameRenderer::render(const FrameRequest& req, const QualityLevel&
   // stochastic method: there skipping decides which steps draw kernel points (the same statistics, other noise), and
   // a still view must converge to one reproducible image, the one the rocking cache, a screenshot and a one-shot
   // render of the same view give. Moving frames are transient, and deterministic variants never change with it.
-  const KernelSampling sampling = select_variant(f.params).sampling;
-  const bool deterministic = sampling == KernelSampling::None || sampling == KernelSampling::FullKernel;
+  const KernelVariant variant = select_variant(f.params);
+  const bool deterministic =
+      variant.sampling == KernelSampling::None || variant.sampling == KernelSampling::FullKernel;
   const bool auto_skip =
       req.scene.quality.empty_space_skipping == SkipMode::Auto && (req.moving || deterministic);
   const double pixels_per_step = double(f.params.camera.width) * double(f.params.camera.height) / level.step_factor;
   std::string key;
   if (auto_skip) {
-    key = skip_key(f.params, req.table_key, pixels_per_step);
+    key = skip_key(variant, req.table_key, pixels_per_step);
     f.params.empty_space_skipping = skip_choice_.next(key);
   }
   auto work = [&] { f.render_ms = renderer_->render(f.params, accumulate); };

@@ -129,7 +129,7 @@ TEST(KernelPoints, LieOnTheNeighbourPixelRaysAndReflectThroughTheSamplePoint) {
       Vec3 pr = c.right * (c.pixel_pitch * Lp), pu = c.up * (c.pixel_pitch * Lp);
       float half = 0.5f * float(n - 1);
       for (int e = 0; e < n * n; ++e) {
-        Vec3 off = kernel_offset(e, n, pr, pu);
+        Vec3 off = kernel_offset(e, n, 1.f / float(n), pr, pu);
         Vec3 C = A + off, E = A - off;
         Vec3 dn = pixel_dir(float(x) + float(e / n) - half, float(y) + float(e % n) - half);
         Vec3 onray = c.position + dn * Lp;  // the neighbour ray at the same camera depth
