@@ -81,14 +81,17 @@ Orthanc::Orthanc(const std::string& dir, const std::vector<Modality>& modalities
   for (std::size_t i = 0; i < modalities.size(); ++i)
     m << (i ? ", " : "") << "\"" << modalities[i].name << "\": [\"" << modalities[i].ae << "\", \"127.0.0.1\", "
       << modalities[i].port << "]";
-  // Loopback only, no authentication, no plugins, one job at a time (the tests run on 2 cores).
+  // Loopback only, no authentication, no plugins, one job at a time (the tests run on 2 cores). Orthanc 1.10 listens
+  // on every interface and has no bind address, so both servers refuse other hosts instead: the HTTP server takes
+  // local clients only, and the DICOM server only the modalities listed here (all at 127.0.0.1), checked by host.
   std::ofstream(dir + "/orthanc.json") << "{\n"
       << "  \"Name\": \"focusdvr-test\", \"StorageDirectory\": \"" << dir << "/db\", \"IndexDirectory\": \"" << dir
       << "/db\",\n  \"HttpServerEnabled\": true, \"HttpPort\": " << http_port_
       << ", \"RemoteAccessAllowed\": false, \"AuthenticationEnabled\": false,\n"
       << "  \"DicomServerEnabled\": true, \"DicomAet\": \"ORTHANC\", \"DicomPort\": " << dicom_port_
       << ", \"DicomCheckCalledAet\": false,\n  \"DicomModalities\": {" << m.str() << "},\n"
-      << "  \"DicomAlwaysAllowStore\": true, \"DicomAlwaysAllowEcho\": true, \"UnknownSopClassAccepted\": true,\n"
+      << "  \"DicomAlwaysAllowStore\": false, \"DicomAlwaysAllowEcho\": false, \"DicomCheckModalityHost\": true,\n"
+      << "  \"UnknownSopClassAccepted\": true,\n"
       << "  \"Plugins\": [], \"ConcurrentJobs\": 1, \"HttpThreadsCount\": 4, \"StorageCompression\": false,\n"
       << "  \"DicomScuTimeout\": 10, \"DicomScpTimeout\": 10, \"SaveJobs\": false\n}\n";
   log_path_ = dir + "/orthanc.log";
