@@ -5,8 +5,9 @@
 
 REPORTS_DIR holds the step folders gpu-perf.sh writes (micro/, rocking/, skip-off/, skip-on/, n30/, n-thesis/,
 ...), each with report.json (or rocking.json). Prints one markdown table: each target, the measured value per
-scene and size, the device it ran on, and whether it is met. A step that did not run is said to be missing, never
-guessed. Only numbers from the same folder tree are compared (one GPU, one sitting).
+scene and size, the device it ran on, and whether it is met; each DoF share with the step and fetch counts that
+bound it (step_balance). A step that did not run is said to be missing, never guessed. Only numbers from the same
+folder tree are compared (one GPU, one sitting).
 """
 import json
 import os
@@ -36,6 +37,25 @@ def cell(report, scene, backend, image, method):
     return None
 
 
+def step_balance(report, q):
+    """What bounds a DoF share: the steps and the texture fetches each method really made (the counting twins'
+    counts) and each one's time per step. share = (FF steps / DoF steps) / (DoF time a step / FF time a step), so a
+    DoF step as cheap as a full-focus step would give at most FF steps / DoF steps, and a DoF fetch as cheap as a
+    full-focus one (every step without a fetch free) at most FF fetches / DoF fetches."""
+    where = (q["scene"], q["backend"], size(q["image"]))
+    ff, st = cell(report, *where, "full-focus"), cell(report, *where, "stochastic")
+    if not ff or not st or not ff.get("steps") or not st.get("steps"):
+        return ""
+    steps = st["steps"] / ff["steps"]
+    per_step = (st["ms_median"] / st["steps"]) / (ff["ms_median"] / ff["steps"])
+    text = "; DoF: %.2fx the steps at %.2fx the time a step (at equal cost a step at most %.0f%%" % (
+        steps, per_step, 100 / steps)
+    if ff.get("volume_fetches") and st.get("volume_fetches"):
+        text += "; %.2fx the fetches, at equal cost a fetch at most %.0f%%" % (
+            st["volume_fetches"] / ff["volume_fetches"], 100 * ff["volume_fetches"] / st["volume_fetches"])
+    return text + ")"
+
+
 def main():
     root = sys.argv[1]
     rows, missing = [], []
@@ -55,6 +75,8 @@ def main():
                 extra = ", mean n^2 %.0f" % q["full_kernel_points_per_step"]
             elif q.get("full_kernel_fetches_per_step", 0) > 0:
                 extra = ", full-kernel fetches/step %.0f" % q["full_kernel_fetches_per_step"]
+            if key == "dof_share_of_full_focus":
+                extra += step_balance(r, q)
             row(rows, target, "%s %s %s" % (q["scene"], q["backend"], size(q["image"])), fmt(v) + extra,
                 goal, better(v), device)
 
