@@ -10,7 +10,14 @@
 #define FDVR_INLINE __forceinline__
 #else
 #define FDVR_HD
+// Forced, as nvcc's __forceinline__ is: left to itself gcc kept classify and the trilinear fetch out of line in
+// the CPU's per-pixel caster, and forcing them in made its stochastic DoF and full pipeline about 9% faster, with
+// bit-identical images (results/cpu-dof-ab-2026-12-15).
+#if defined(__GNUC__)
+#define FDVR_INLINE inline __attribute__((always_inline))
+#else
 #define FDVR_INLINE inline
+#endif
 #endif
 
 namespace fdvr {

@@ -12,7 +12,7 @@ struct CpuSampler {
   const float* data = nullptr;
   int nx = 0, ny = 0, nz = 0;
 
-  float sample(Vec3 p) const {
+  FDVR_INLINE float sample(Vec3 p) const {
     float x = clampf(p.x, 0.f, float(nx - 1)), y = clampf(p.y, 0.f, float(ny - 1)),
           z = clampf(p.z, 0.f, float(nz - 1));
     int i0 = int(x), j0 = int(y), k0 = int(z);
