@@ -254,8 +254,7 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
     auto fetchable = [&](Vec3 xs) { return !(shell && brick_distance(skip, xs) > 0) && inside_visible(p, xs); };
     auto sample_or_empty = [&](Vec3 xs, float dss) -> Sample {
       if (!fetchable(xs)) return empty_sample(p);
-      if constexpr (CountStats) ++cnt.fetches;
-      return finish_sample<Sampler, Shade>(p, vol, tf, xs, vol.sample(xs), dss);
+      return sample_at<Sampler, Shade, CountStats, /*KnownInside=*/true>(p, vol, tf, xs, dss, cnt);  // tested just now
     };
     // The two points of a centrally reflected step, exactly as two sample_or_empty calls would take them, but
     // both fetches are issued before either is classified: a GPU thread then waits out one texture latency per
