@@ -9,7 +9,8 @@ add_library(focusdvr_kernels_common STATIC
   sampling_tables.cpp
   variant.cpp
   empty_space.cpp
-  focal_plane.cpp)
+  focal_plane.cpp
+  prefilter_build.cpp)
 target_include_directories(focusdvr_kernels_common PUBLIC ${CMAKE_SOURCE_DIR})
 # The empty-space bricks are built in parallel (empty_space.cpp).
 target_link_libraries(focusdvr_kernels_common PRIVATE OpenMP::OpenMP_CXX)
@@ -18,7 +19,7 @@ if(FOCUSDVR_CUDA)
   # The kernel variants are split over one translation unit per sampling method and counting flag (generated here,
   # each including cuda_raycast_variants.cuh) so they compile in parallel.
   set(fdvr_variant_sources)
-  foreach(k 0 1 2 3 4 5)
+  foreach(k 0 1 2 3 4 5 6)
     foreach(c 0 1)
       set(f ${CMAKE_CURRENT_BINARY_DIR}/raycast_variants_k${k}_c${c}.cu)
       file(CONFIGURE OUTPUT ${f} CONTENT "#define FDVR_SAMPLING ${k}\n#define FDVR_COUNT ${c}\n#include \"kernels/cuda_raycast_variants.cuh\"\n")

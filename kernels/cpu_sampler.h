@@ -5,6 +5,7 @@
 #include <cstddef>
 
 #include "common.h"
+#include "prefilter.h"
 
 namespace fdvr {
 
@@ -26,6 +27,16 @@ struct CpuSampler {
     float c01 = lerpf(b[dk], b[dk + di], fx), c11 = lerpf(b[dk + dj], b[dk + dj + di], fx);
     return lerpf(lerpf(c00, c10, fy), lerpf(c01, c11, fy), fz);
   }
+};
+
+// What the CPU backend's ray caster reads: the voxels, and the classified pyramid of the prefiltered estimator
+// (prefilter.h), which the CUDA backend reads from a mipmapped texture.
+struct CpuRayCastSampler : CpuSampler {
+  PrefilterView prefilter;
+
+  int prefilter_levels() const { return prefilter.levels; }
+  float prefilter_support() const { return prefilter.support; }
+  Vec4 sample_prefiltered(Vec3 p, float level) const { return prefilter_sample(prefilter, p, level); }
 };
 
 }  // namespace fdvr

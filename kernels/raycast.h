@@ -10,6 +10,7 @@
 #include "focal_plane.h"
 #include "lens.h"
 #include "permutation.h"
+#include "prefilter.h"
 #include "render_params.h"
 #include "transfer_function.h"
 
@@ -194,6 +195,15 @@ FDVR_HD FDVR_INLINE int dof_reach_bricks(int n_a, int n_b, float Lp_far, float a
   return int(ceilf(float(n - 1) * axis_reach * Lp_far * (1.f / kBrickSize)));
 }
 
+// The same bound for the prefiltered estimator, whose one fetch reads further than the kernel's points
+// (prefilter_reach_voxels, in every axis); kernel_voxels is sqrt(|right| |up|) of one pixel at unit depth, in voxels.
+FDVR_HD FDVR_INLINE int prefilter_reach_bricks(int n_a, int n_b, float Lp_far, float kernel_voxels, float support) {
+  const int n = n_a > n_b ? n_a : n_b;
+  if (n <= 1) return 0;
+  return int(ceilf(prefilter_reach_voxels(prefilter_footprint(n, kernel_voxels * Lp_far), support) *
+                   (1.f / kBrickSize)));
+}
+
 template <class Sampler, KernelSampling K, bool Dof, bool Tfbb, bool Shade, bool CountStats>
 FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferTableView& tf,
                       const SamplingTables& tabs, const SkipGridView& skip, int px, int py, RayCounters& cnt) {
@@ -242,11 +252,19 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
       tile_seed = coherent_tile_seed(px, py, p.camera.width, p.frame, p.seed);
     Vec3 kr{}, ku{};  // index-space image-plane axes scaled by the pixel pitch
     float axis_reach = 0.f;  // see dof_reach_bricks
+    constexpr bool kPrefiltered = K == KernelSampling::Prefiltered;
+    float kernel_voxels = 0.f;  // prefiltered: kernel point spacing in voxels at unit depth (prefilter_reach_bricks)
     if constexpr (kBlur) {
       kr = p.patient_to_index.vector(p.camera.right) * p.camera.pixel_pitch;
       ku = p.patient_to_index.vector(p.camera.up) * p.camera.pixel_pitch;
       axis_reach = 0.5f * maxf(maxf(fabsf(kr.x) + fabsf(ku.x), fabsf(kr.y) + fabsf(ku.y)), fabsf(kr.z) + fabsf(ku.z));
+      if constexpr (kPrefiltered) kernel_voxels = sqrtf(length(kr) * length(ku));
     }
+    // Bricks the blur can reach over a stretch whose ends have blur levels n_a and n_b (see dof_reach_bricks).
+    auto reach_bricks = [&](int n_a, int n_b, float Lp_far) {
+      if constexpr (kPrefiltered) return prefilter_reach_bricks(n_a, n_b, Lp_far, kernel_voxels, vol.prefilter_support());
+      else return dof_reach_bricks(n_a, n_b, Lp_far, axis_reach);
+    };
     // In an empty brick that a DoF kernel can still reach from a visible one ("shell"), every sample first looks up
     // its own brick: one whose brick is empty has opacity exactly 0 and the empty-space colour, so it needs no
     // fetch and no TF lookup, and the image does not change.
@@ -306,7 +324,7 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
           const float t_exit = brick_exit(x, ray.origin_i, ray.dir_i, t);
           int reach = 0;
           if constexpr (kBlur && Dof)
-            reach = dof_reach_bricks(n_depth, depth_blur.level(t_exit * ray.cos_theta), t_exit * ray.cos_theta, axis_reach);
+            reach = reach_bricks(n_depth, depth_blur.level(t_exit * ray.cos_theta), t_exit * ray.cos_theta);
           if (d > reach) {
             float t_jump = t_exit;
             int k = d - 1 - reach;
@@ -315,8 +333,8 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
               if constexpr (kBlur && Dof) {
                 // The reach may be larger at the far end of the longer jump: shrink k to what holds there too (a
                 // shorter jump's reach is at most the larger of the two ends already checked).
-                const int reach_far = dof_reach_bricks(n_depth, depth_blur.level(t_far * ray.cos_theta),
-                                                       t_far * ray.cos_theta, axis_reach);
+                const int reach_far =
+                    reach_bricks(n_depth, depth_blur.level(t_far * ray.cos_theta), t_far * ray.cos_theta);
                 const int k_far = d - 1 - reach_far;
                 if (k_far < k) {
                   k = k_far;
@@ -338,17 +356,17 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
         }
       }
       if constexpr (CountStats) ++cnt.steps;
-      // A blurred DoF-only step needs no centre sample.
-      Sample centre = empty_sample(p);
-      if (!kDepthOnly || n_depth == 1) {
+      auto centre_sample = [&]() -> Sample {
+        if (!(cb > ca)) return empty_sample(p);
+        const Vec3 xc = ray.origin_i + ray.dir_i * (0.5f * (ca + cb));
+        if (shell && brick_distance(skip, xc) != 0) return empty_sample(p);
         // Without blur the ray's interval lies inside the crop box and clip planes (setup_ray), so the centre
         // needs no inside test; blurred rays also march through the margin outside.
-        if (cb > ca) {
-          const Vec3 xc = ray.origin_i + ray.dir_i * (0.5f * (ca + cb));
-          if (!shell || brick_distance(skip, xc) == 0)
-            centre = sample_at<Sampler, Shade, CountStats, !kBlur>(p, vol, tf, xc, centre_clipped ? cb - ca : ds, cnt);
-        }
-      }
+        return sample_at<Sampler, Shade, CountStats, !kBlur>(p, vol, tf, xc, centre_clipped ? cb - ca : ds, cnt);
+      };
+      // A blurred DoF-only step needs no centre sample.
+      Sample centre = empty_sample(p);
+      if (!kDepthOnly || n_depth == 1) centre = centre_sample();
       Sample out = centre;
       if constexpr (kBlur) {
         float Lp = t * ray.cos_theta;
@@ -373,6 +391,37 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
             float inv = 1.f / float(n * n);
             out.c = csum * inv;
             out.a = asum * inv;
+          } else if constexpr (kPrefiltered) {
+            // One fetch from the classified pyramid stands for the kernel's mean (prefilter.h). It is read in every
+            // brick the ray marches, shell or not: its footprint reaches the visible bricks nearby.
+            const float footprint = prefilter_footprint(n, kernel_voxels * Lp);
+            const float lod = vol.prefilter_levels() > 0 ? log2f(footprint) : 0.f;
+            Sample f = empty_sample(p);
+            // Farther outside the crop box than the read's reach (the DoF margin), the pyramid holds only zeros.
+            const float r = prefilter_reach_voxels(footprint, vol.prefilter_support());
+            const bool near_visible = x.x > p.crop_lo.x - r && x.y > p.crop_lo.y - r && x.z > p.crop_lo.z - r &&
+                                      x.x < p.crop_hi.x + r && x.y < p.crop_hi.y + r && x.z < p.crop_hi.z + r;
+            if (lod > 0.f && near_visible) {
+              if constexpr (CountStats) ++cnt.fetches, ++cnt.kernel_fetches;
+              const Vec4 m = vol.sample_prefiltered(x, lod - 1.f);
+              const float a = clampf(m.w, 0.f, 1.f);  // a mean of opacities; the GPU's half floats may round past 1
+              // A clipped segment: the segment-length law of the mean opacity, 1 - (1 - a)^(ds / step).
+              f.a = ds == step ? a : -expm1f(log1pf(-a) * (ds / step));
+              f.c = {m.x + p.empty_rgba.x, m.y + p.empty_rgba.y, m.z + p.empty_rgba.z};
+              if constexpr (Shade) {
+                if (f.a > 0.f) f.c = shade(p, vol, x, f.c, Vec3{});
+              }
+            }
+            if (lod < 1.f) {
+              // Under two voxels of footprint: the sharp centre blended with level 1, as a mip read between
+              // levels 0 and 1 would be.
+              if constexpr (kDepthOnly) centre = centre_sample();
+              const float w = maxf(lod, 0.f);
+              f.c = centre.c * (1.f - w) + f.c * w;
+              f.a = lerpf(centre.a, f.a, w);
+            }
+            out.c = f.c;
+            out.a = f.a;
           } else {
             int e;
             float inv_n;

@@ -9,6 +9,7 @@
 
 #include "cpu_packet.h"
 #include "cpu_sampler.h"
+#include "prefilter_build.h"
 #include "raycast.h"
 #include "renderer.h"
 #include "sampling_tables.h"
@@ -27,7 +28,9 @@ class CpuRenderer final : public Renderer {
   }
   void set_volume(const Volume& v) override {
     volume_ = &v;
-    sampler_ = {v.voxels.data(), v.dims.x, v.dims.y, v.dims.z};
+    sampler_ = {};
+    static_cast<CpuSampler&>(sampler_) = {v.voxels.data(), v.dims.x, v.dims.y, v.dims.z};
+    prefilter_key_ = {};
     skip_map_.build_minmax(v);
     volume16_built_ = false;  // built on the first frame the packet caster renders
     direct_.step_mm = -1.f;
@@ -35,6 +38,7 @@ class CpuRenderer final : public Renderer {
   }
   void set_transfer(const TransferTable& t) override {
     table_ = t;
+    ++transfer_generation_;
     alpha_ds_ = -1.f;
     skip_map_.invalidate();
     direct_.step_mm = -1.f;
@@ -63,9 +67,17 @@ class CpuRenderer final : public Renderer {
     const KernelVariant variant = select_variant(p);
     SkipGridView skip;
     if (p.empty_space_skipping) {
-      const float reach = variant.sampling != KernelSampling::None ? p.blur_reach_index : 0.f;
+      const float reach = skip_reach_index(variant, p);
       if (skip_map_.update(table_)) brick32_.clear();
       skip = skip_map_.view(reach);
+    }
+    if (variant.sampling == KernelSampling::Prefiltered) {
+      const PrefilterKey key = PrefilterKey::of(p, transfer_generation_);
+      if (!(key == prefilter_key_)) {
+        build_prefilter_pyramid(*volume_, tf, p, prefilter_);
+        prefilter_key_ = key;
+        sampler_.prefilter = prefilter_.view();
+      }
     }
     if (!p.cpu_reference_path && variant.sampling == KernelSampling::None && !volume16_built_) {
       volume16_.build(*volume_);
@@ -91,7 +103,7 @@ class CpuRenderer final : public Renderer {
           RayCounters cnt;
           for (int x = 0; x < W; ++x)
             frame_.pixels[size_t(y) * size_t(W) + size_t(x)] =
-                cast_ray<CpuSampler, K, decltype(dof)::value, decltype(tfbb)::value, decltype(shade)::value, C>(
+                cast_ray<CpuRayCastSampler, K, decltype(dof)::value, decltype(tfbb)::value, decltype(shade)::value, C>(
                     p, sampler_, tf, tabs, skip, x, y, cnt);
           steps += cnt.steps;
           fetches += cnt.fetches;
@@ -188,13 +200,16 @@ class CpuRenderer final : public Renderer {
 
   HostSamplingTables tables_;
   const Volume* volume_ = nullptr;
-  CpuSampler sampler_;
+  CpuRayCastSampler sampler_;
   Volume16 volume16_;
   bool volume16_built_ = false;
   DirectTable direct_;               // for the current TF, volume encoding and step (step_mm < 0: stale)
   std::vector<int32_t> brick32_;     // the skip grid's distances for gathers (empty: stale)
   TransferTable table_;
   EmptySpaceMap skip_map_;
+  PrefilterPyramid prefilter_;       // for the prefiltered estimator, built on its first frame
+  PrefilterKey prefilter_key_;       // what it was built for (default: nothing)
+  uint64_t transfer_generation_ = 0;
   std::vector<Vec4> rgba_nominal_;  // per-entry colour and opacity at alpha_ds_
   float alpha_ds_ = -1.f;
   Image frame_;

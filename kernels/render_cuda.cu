@@ -1,5 +1,6 @@
 // The CUDA backend: the shared ray caster with the volume in a 3D texture (hardware trilinear filtering,
 // clamp addressing), one thread per pixel, frames timed with CUDA events, accumulation on the device.
+#include <cuda_fp16.h>
 #include <cuda_runtime.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include "cuda_backend.h"
 #include "cuda_green_context.h"
 #include "cuda_raycast.cuh"
+#include "prefilter_build.h"
 #include "raycast.h"
 #include "renderer.h"
 #include "sampling_tables.h"
@@ -120,6 +122,7 @@ class CudaRenderer final : public Renderer {
   void set_volume(const Volume& full) override {
     GreenScope scope(green_.get());
     release_volume();
+    volume_ = &full;
     // A volume larger than the GPU's free memory is rendered downsampled (box-averaged 2x, 4x, ...) with a
     // notice, never a failed allocation. FOCUSDVR_GPU_MEMORY_LIMIT_MB caps the memory considered (for tests).
     size_t free_bytes = 0, total_bytes = 0;
@@ -175,6 +178,7 @@ class CudaRenderer final : public Renderer {
   void set_transfer(const TransferTable& t) override {
     GreenScope scope(green_.get());
     table_ = t;
+    ++transfer_generation_;
     tf_rgb_.upload(reinterpret_cast<const float4*>(t.rgb_sigma.data()), t.rgb_sigma.size());
     tf_blur_.upload(t.blur.data(), t.blur.size());
     skip_map_.invalidate();
@@ -196,14 +200,26 @@ class CudaRenderer final : public Renderer {
     tf.rgb_sigma = reinterpret_cast<const Vec4*>(tf_rgb_.ptr);
     tf.blur = tf_blur_.ptr;
     if (alpha_ds_ != p.step_mm) {
-      std::vector<Vec4> a(table_.rgb_sigma.size());
-      nominal_step_rgba(table_, p.step_mm, a.data());
-      tf_rgba_nominal_.upload(reinterpret_cast<const float4*>(a.data()), a.size());
+      rgba_nominal_host_.resize(table_.rgb_sigma.size());
+      nominal_step_rgba(table_, p.step_mm, rgba_nominal_host_.data());
+      tf_rgba_nominal_.upload(reinterpret_cast<const float4*>(rgba_nominal_host_.data()), rgba_nominal_host_.size());
       alpha_ds_ = p.step_mm;
     }
     tf.rgba_nominal = reinterpret_cast<const Vec4*>(tf_rgba_nominal_.ptr);
     tf.nominal_ds = p.step_mm;
     const KernelVariant variant = select_variant(p);
+    if (variant.sampling == KernelSampling::Prefiltered) {
+      const PrefilterKey key = PrefilterKey::of(p, transfer_generation_);
+      if (!(key == prefilter_key_)) {
+        TransferTableView host_tf = table_.view();
+        host_tf.rgba_nominal = rgba_nominal_host_.data();
+        host_tf.nominal_ds = p.step_mm;
+        PrefilterPyramid pyramid;
+        build_prefilter_pyramid(*volume_, host_tf, p, pyramid);
+        upload_prefilter(pyramid);
+        prefilter_key_ = key;
+      }
+    }
     RaycastLaunch a;
     a.p = p;
     a.vol = sampler_;
@@ -211,7 +227,7 @@ class CudaRenderer final : public Renderer {
     a.tabs = SamplingTables{S_.ptr, P_.ptr};
     // A downsampled texture's trilinear footprint spans more than a full-resolution brick's apron: no skipping then.
     if (p.empty_space_skipping && downsampled_ == 1) {
-      const float reach = variant.sampling != KernelSampling::None ? p.blur_reach_index : 0.f;
+      const float reach = skip_reach_index(variant, p);
       if (skip_map_.update(table_)) occupancy_.upload(skip_map_.distances().data(), skip_map_.distances().size());
       a.skip = skip_map_.view(reach);
       a.skip.distance = occupancy_.ptr;
@@ -302,10 +318,74 @@ class CudaRenderer final : public Renderer {
     if (array_) cudaFreeArray(array_);
     sampler_.tex = 0;
     array_ = nullptr;
+    release_prefilter();
+  }
+
+  void release_prefilter() {
+    if (sampler_.prefilter) cudaDestroyTextureObject(sampler_.prefilter);
+    if (prefilter_array_) cudaFreeMipmappedArray(prefilter_array_);
+    sampler_.prefilter = 0;
+    sampler_.levels = 0;
+    prefilter_array_ = nullptr;
+    prefilter_key_ = {};
+  }
+
+  // The classified pyramid as a mipmapped half-float RGBA texture (CudaSampler::sample_prefiltered): its levels'
+  // dims halve, rounded down, exactly as the pyramid's do (prefilter.h), and it reads zero outside the box.
+  void upload_prefilter(const PrefilterPyramid& pyramid) {
+    release_prefilter();
+    const int levels = int(pyramid.levels.size());
+    if (levels == 0) return;
+    const cudaChannelFormatDesc desc = cudaCreateChannelDescHalf4();
+    const Int3 d0 = pyramid.dims[0];
+    check(cudaMallocMipmappedArray(&prefilter_array_, &desc,
+                                   make_cudaExtent(size_t(d0.x), size_t(d0.y), size_t(d0.z)), unsigned(levels)),
+          "cudaMallocMipmappedArray (prefilter pyramid larger than GPU memory?)");
+    std::vector<__half> texels;
+    for (int m = 0; m < levels; ++m) {
+      const Int3 d = pyramid.dims[size_t(m)];
+      const std::vector<Vec4>& src = pyramid.levels[size_t(m)];
+      texels.resize(src.size() * 4);
+      for (size_t i = 0; i < src.size(); ++i) {
+        texels[4 * i + 0] = __float2half(src[i].x);
+        texels[4 * i + 1] = __float2half(src[i].y);
+        texels[4 * i + 2] = __float2half(src[i].z);
+        texels[4 * i + 3] = __float2half(src[i].w);
+      }
+      cudaArray_t level = nullptr;
+      check(cudaGetMipmappedArrayLevel(&level, prefilter_array_, unsigned(m)), "cudaGetMipmappedArrayLevel");
+      cudaMemcpy3DParms cp{};
+      cp.srcPtr = make_cudaPitchedPtr(texels.data(), size_t(d.x) * 4 * sizeof(__half), size_t(d.x), size_t(d.y));
+      cp.dstArray = level;
+      cp.extent = make_cudaExtent(size_t(d.x), size_t(d.y), size_t(d.z));
+      cp.kind = cudaMemcpyHostToDevice;
+      check(cudaMemcpy3D(&cp), "prefilter level upload");
+    }
+    cudaResourceDesc res{};
+    res.resType = cudaResourceTypeMipmappedArray;
+    res.res.mipmap.mipmap = prefilter_array_;
+    cudaTextureDesc td{};
+    td.addressMode[0] = td.addressMode[1] = td.addressMode[2] = cudaAddressModeBorder;  // border colour 0: empty
+    td.filterMode = cudaFilterModeLinear;
+    td.mipmapFilterMode = cudaFilterModeLinear;
+    td.readMode = cudaReadModeElementType;
+    td.normalizedCoords = 1;
+    td.minMipmapLevelClamp = 0.f;
+    td.maxMipmapLevelClamp = float(levels - 1);
+    check(cudaCreateTextureObject(&sampler_.prefilter, &res, &td, nullptr), "cudaCreateTextureObject (prefilter)");
+    sampler_.levels = levels;
+    sampler_.support = pyramid.support;
+    sampler_.inv_volume_dims = {1.f / float(pyramid.volume_dims.x), 1.f / float(pyramid.volume_dims.y),
+                                1.f / float(pyramid.volume_dims.z)};
   }
 
   std::string name_;
+  const Volume* volume_ = nullptr;  // the host volume, which must outlive its use (the prefilter pyramid's source)
   cudaArray_t array_ = nullptr;
+  cudaMipmappedArray_t prefilter_array_ = nullptr;
+  PrefilterKey prefilter_key_;
+  uint64_t transfer_generation_ = 0;
+  std::vector<Vec4> rgba_nominal_host_;
   CudaSampler sampler_;
   TransferTable table_;
   DeviceBuffer<float4> tf_rgb_;

@@ -13,6 +13,7 @@ void launch(const KernelVariant& v, const RaycastLaunch& a, bool count) {
     case KernelSampling::StochasticNoReflection: return count ? launch_raycast_k3_c1(v, a) : launch_raycast_k3_c0(v, a);
     case KernelSampling::FullKernel: return count ? launch_raycast_k4_c1(v, a) : launch_raycast_k4_c0(v, a);
     case KernelSampling::StochasticCoherent: return count ? launch_raycast_k5_c1(v, a) : launch_raycast_k5_c0(v, a);
+    case KernelSampling::Prefiltered: return count ? launch_raycast_k6_c1(v, a) : launch_raycast_k6_c0(v, a);
   }
 }
 }  // namespace

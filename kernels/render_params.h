@@ -17,6 +17,7 @@ enum class KernelSampling : int {
   StochasticNoReflection = 3,  // permutation windows, no central reflection
   FullKernel = 4,              // all n^2 kernel points at every step (ground truth)
   StochasticCoherent = 5,      // the thesis's method with one permutation per warp-sized pixel tile (bench method)
+  Prefiltered = 6,             // one fetch from a mip pyramid of the classified volume per step (bench method)
 };
 
 struct Camera {

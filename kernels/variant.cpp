@@ -4,11 +4,17 @@ namespace fdvr {
 
 std::string KernelVariant::name() const {
   static const char* names[] = {"full-focus", "stochastic", "random", "stochastic-no-reflection", "full-kernel",
-                                "stochastic-coherent"};
+                                "stochastic-coherent", "prefiltered"};
   std::string s = names[int(sampling)];
   if (sampling != KernelSampling::None) s += dof && tfbb ? "+dof+tfbb" : (dof ? "+dof" : "+tfbb");
   if (shading) s += "+shading";
   return s;
+}
+
+float skip_reach_index(const KernelVariant& v, const RenderParams& p) {
+  if (v.sampling == KernelSampling::None) return 0.f;
+  if (v.sampling == KernelSampling::Prefiltered) return 5.f * p.blur_reach_index + 8.f;
+  return p.blur_reach_index;
 }
 
 KernelVariant select_variant(const RenderParams& p) {

@@ -1,6 +1,6 @@
 // Maps a runtime KernelVariant onto the compiled template variants. `f` is a generic callable taking
 // (integral_constant<KernelSampling>, bool_constant dof, bool_constant tfbb, bool_constant shading).
-// 32 variants: full focus with/without shading, and 5 sampling methods x {DoF, TFBB, DoF+TFBB} x shading.
+// 38 variants: full focus with/without shading, and 6 sampling methods x {DoF, TFBB, DoF+TFBB} x shading.
 #pragma once
 
 #include <type_traits>
@@ -39,6 +39,8 @@ void dispatch_variant(const KernelVariant& v, F&& f) {
       return dispatch_blur_sources<KernelSampling::FullKernel>(v, f);
     case KernelSampling::StochasticCoherent:
       return dispatch_blur_sources<KernelSampling::StochasticCoherent>(v, f);
+    case KernelSampling::Prefiltered:
+      return dispatch_blur_sources<KernelSampling::Prefiltered>(v, f);
   }
 }
 

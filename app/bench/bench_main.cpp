@@ -45,7 +45,7 @@ int run(int argc, char** argv) {
   app.add_option("--scene-dir", o.scene_dir, "folder of the bench's scene files");
   app.add_option("--data", o.data_dir, "shared data folder that relative volume sources are resolved against");
   app.add_option("--methods", methods, "comma-separated: full-focus, stochastic, random, stochastic-no-reflection, "
-                                       "stochastic-coherent, "
+                                       "stochastic-coherent, prefiltered, "
                                        "full-kernel, progressive-stochastic, progressive-stochastic-coherent, "
                                        "full-pipeline (DoF + TFBB + FBCC)");
   app.add_option("--progressive", progressive, "frame counts k of progressive-stochastic, comma-separated");

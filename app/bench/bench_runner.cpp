@@ -21,7 +21,7 @@ namespace fdvr {
 namespace {
 
 const std::vector<std::string> kMethodNames = {"full-focus", "stochastic", "random", "stochastic-no-reflection",
-                                               "stochastic-coherent",
+                                               "stochastic-coherent", "prefiltered",
                                                "full-kernel", "progressive-stochastic",
                                                "progressive-stochastic-coherent", "full-pipeline"};
 

@@ -59,7 +59,7 @@ struct LensSpec {
 enum class EdgeColor { Neutral, Dark, Light };
 
 struct EffectsSpec {
-  std::string dof = "off";  // off | stochastic | random | stochastic-no-reflection | full-kernel | stochastic-coherent
+  std::string dof = "off";  // off | stochastic | random | stochastic-no-reflection | full-kernel | stochastic-coherent | prefiltered
   bool tfbb = false;
   FbccMode fbcc = FbccMode::None;
   float fbcc_strength = 1.f;

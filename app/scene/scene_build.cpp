@@ -134,6 +134,7 @@ RenderParams build_render_params(const Scene& s, const Volume& v) {
                : e.dof == "stochastic-no-reflection" ? KernelSampling::StochasticNoReflection
                : e.dof == "full-kernel"              ? KernelSampling::FullKernel
                : e.dof == "stochastic-coherent"      ? KernelSampling::StochasticCoherent
+               : e.dof == "prefiltered"              ? KernelSampling::Prefiltered
                                                      : KernelSampling::Stochastic;  // also TFBB's method with dof = off
   p.tfbb = e.tfbb;
   for (const Material& m : s.tf.materials) p.tfbb_max_blur = std::max(p.tfbb_max_blur, std::min(m.blur, ls.n_max));

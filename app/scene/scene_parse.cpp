@@ -14,7 +14,7 @@ namespace fdvr {
 namespace {
 
 const std::vector<std::string> kDofModes = {"off", "stochastic", "random", "stochastic-no-reflection", "full-kernel",
-                                            "stochastic-coherent"};
+                                            "stochastic-coherent", "prefiltered"};
 const std::vector<std::string> kFbccModes = {"none", "gradient-red-blue", "discrete-red-blue", "discrete-yellow-cyan"};
 const std::vector<std::string> kEdges = {"neutral", "dark", "light"};
 
@@ -239,7 +239,7 @@ void apply_preset(Scene& s, const std::string& name) {
 
 std::string kernel_sampling_name(KernelSampling k) {
   static const char* n[] = {"off", "stochastic", "random", "stochastic-no-reflection", "full-kernel",
-                            "stochastic-coherent"};
+                            "stochastic-coherent", "prefiltered"};
   return n[int(k)];
 }
 std::string fbcc_name(FbccMode m) { return kFbccModes[size_t(m)]; }

@@ -87,6 +87,20 @@ def main():
            lambda v: "%.0fx" % v, lambda v: v >= 268)
     ratios("n30-skip", "stochastic vs full kernel, n = 30, skipping on", "stochastic_over_full_kernel", "reported",
            lambda v: "%.0fx" % v, lambda v: True)
+    # The prefiltered estimator (a bench method, not the default: kernels/prefilter.h): its own share of full focus,
+    # where the report timed it.
+    for step, target in (("skip-off", "prefiltered share, skipping off"), ("skip-on", "prefiltered share, skipping on")):
+        r = load(os.path.join(root, step))
+        for ff in (r or {}).get("cells", []):
+            if ff["method"] != "full-focus" or ff["backend"] != "cuda":
+                continue
+            pf = cell(r, ff["scene"], ff["backend"], size(ff["image"]), "prefiltered")
+            if pf and pf.get("ms_median", 0) > 0:
+                row(rows, target, "%s %s %s" % (ff["scene"], ff["backend"], size(ff["image"])),
+                    "%.1f%% (%.3f vs %.3f ms)" % (100 * ff["ms_median"] / pf["ms_median"], pf["ms_median"],
+                                                  ff["ms_median"]),
+                    "reported (its error is in the report's error-against-time table)", True,
+                    "; ".join(r["machine"]["devices"]))
     # The thesis scene at growing apertures (n-thesis-A/): the speed-up against the full kernel's mean n^2.
     for d in sorted((d for d in os.listdir(root) if d.startswith("n-thesis")), key=lambda d: int(d.split("-")[-1])
                     if d.split("-")[-1].isdigit() else 0):

@@ -5,7 +5,7 @@
 #   micro/      the two 1080p frame-time targets on the whole GPU and on 16 SMs (a CUDA green context, the
 #               embedded proxy), with the texture microbench (u8, u16, f32 at 256^3 and 512^3) in the same process
 #   rocking/    the kiosk's rocking cache, K = 16 converged poses at 1080p: time per pose, GPU memory measured
-#   skip-off/   scenes x {full focus, stochastic, stochastic-coherent, full kernel}, skipping off (the thesis's
+#   skip-off/   scenes x {full focus, stochastic, stochastic-coherent, prefiltered, full kernel}, skipping off (the thesis's
 #               comparison), 512^2 and 1080p
 #   skip-on/    the same with empty-space skipping on, plus the full pipeline and the 512^3 phantom
 #   n30/        n = 30 everywhere (focus before the volume, aperture 300 mm): stochastic against the full kernel,
@@ -88,7 +88,7 @@ bench() {
   [ -f "$rep/$name/rocking.json" ] && grep -vE '^ +[0-9.]+,?$' "$rep/$name/rocking.json"
   return 0
 }
-dof=full-focus,stochastic,stochastic-coherent,full-kernel
+dof=full-focus,stochastic,stochastic-coherent,prefiltered,full-kernel
 if [ "$mode" != ratios ]; then
 bench micro --backends cuda,cuda-sm16 --scenes ct-angio-avm,phantom-large --sizes 1920x1080 \
   --methods full-focus,stochastic,full-pipeline --texture-ceiling 256,512
@@ -117,7 +117,7 @@ bench tilt --backends cuda --scenes oblique-vessel-tilted --sizes 512x512 --meth
 bench tilt-avm --backends cuda --scenes ct-angio-avm --sizes 512x512 --methods "$tilted" --progressive 2,4,8,16 \
   --texture-ceiling none --set lens.tilt_x_deg=20 --set lens.tilt_y_deg=-15
 bench progressive --backends cuda --scenes phantom-thesis,ct-angio-avm --sizes 512x512 \
-  --methods "full-focus,stochastic,random,stochastic-no-reflection,stochastic-coherent,progressive-stochastic,progressive-stochastic-coherent,full-kernel" \
+  --methods "full-focus,stochastic,random,stochastic-no-reflection,stochastic-coherent,prefiltered,progressive-stochastic,progressive-stochastic-coherent,full-kernel" \
   --progressive 1,2,4,8,16 --texture-ceiling none
 fi
 if [ -n "${base_pid:-}" ]; then

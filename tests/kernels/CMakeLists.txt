@@ -1,6 +1,6 @@
 focusdvr_add_test(test_renderer
   test_permutation.cpp test_lens.cpp test_fbcc.cpp test_transfer_function.cpp
-  test_raycast.cpp test_blur_modes.cpp test_convergence.cpp test_focal_plane.cpp)
+  test_raycast.cpp test_blur_modes.cpp test_convergence.cpp test_focal_plane.cpp test_prefilter.cpp)
 target_link_libraries(test_renderer PRIVATE focusdvr_scene)
 
 # CPU against CUDA: skips with a reason where no GPU is present (CI); runs on the device machine.

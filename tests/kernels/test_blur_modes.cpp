@@ -11,7 +11,8 @@ using test::render_scene;
 using test::render_volume;
 
 TEST(DofOff, ZeroApertureIsBitIdenticalToDofOffAndDoesNoKernelWork) {
-  for (const char* method : {"stochastic", "random", "stochastic-no-reflection", "full-kernel", "stochastic-coherent"}) {
+  for (const char* method :
+       {"stochastic", "random", "stochastic-no-reflection", "full-kernel", "stochastic-coherent", "prefiltered"}) {
     test::Rendered off = render_scene(test::kSmallAngio, {"effects.dof=\"off\""});
     test::Rendered phi0 = render_scene(test::kSmallAngio, {std::string("effects.dof=\"") + method + "\"", "lens.aperture_mm=0"});
     EXPECT_TRUE(bit_identical(off.image, phi0.image)) << method;

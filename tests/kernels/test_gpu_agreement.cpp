@@ -60,7 +60,8 @@ TEST(CpuVsCuda, FullFocusAndEveryBlurMode) {
   const std::string s = test::kSmallAngio;
   expect_agree("full focus", s, {"quality.width=128", "quality.height=128"});
   expect_agree("full focus + shading", s, {"quality.width=128", "quality.height=128", "effects.shading=true"});
-  for (const char* m : {"stochastic", "random", "stochastic-no-reflection", "full-kernel", "stochastic-coherent"})
+  for (const char* m :
+       {"stochastic", "random", "stochastic-no-reflection", "full-kernel", "stochastic-coherent", "prefiltered"})
     expect_agree(m, s, {"quality.width=96", "quality.height=96", std::string("effects.dof=\"") + m + "\""});
   expect_agree("dof+tfbb+fbcc", s, {"quality.width=96", "quality.height=96", "effects.dof=\"stochastic\"",
                                     "effects.tfbb=true", "tf.blur.bone=6", "effects.fbcc=\"discrete-red-blue\""},
