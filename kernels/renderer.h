@@ -24,9 +24,9 @@ struct KernelVariant {
 KernelVariant select_variant(const RenderParams& p);
 // How far (voxel index units) the variant's blur reads beyond what the TF makes visible: the margin empty-space
 // skipping dilates the visible box by. The prefiltered estimator's one fetch reads further than the kernel's points
-// (prefilter.h): 6 footprints + 2 voxels, and a footprint is at most 0.58 n pixels where the kernel reaches
-// 0.71 n + 1 (scene_build.cpp), so 5 times the kernel's reach plus 8 voxels (the footprint is at least one voxel)
-// bounds it.
+// (prefilter.h): at most 16/3 footprints + 1/2 voxel, and a footprint is at most 0.58 n pixels where the kernel
+// reaches 0.71 n + 1 (scene_build.cpp), so 5 times the kernel's reach plus 8 voxels (the footprint is at least one
+// voxel) bounds it.
 float skip_reach_index(const KernelVariant& v, const RenderParams& p);
 
 class Renderer {
