@@ -57,6 +57,16 @@ __global__ void fetch_only_kernel(RenderParams p, CudaSampler vol, float* sink, 
   steps[i] = uint32_t(s);
 }
 
+// Copies a tightly packed host volume of d texels of `texel_bytes` each into a 3D CUDA array (or one mip level).
+void upload_3d(cudaArray_t dst, const void* src, size_t texel_bytes, Int3 d, const char* what) {
+  cudaMemcpy3DParms cp{};
+  cp.srcPtr = make_cudaPitchedPtr(const_cast<void*>(src), size_t(d.x) * texel_bytes, size_t(d.x), size_t(d.y));
+  cp.dstArray = dst;
+  cp.extent = make_cudaExtent(size_t(d.x), size_t(d.y), size_t(d.z));
+  cp.kind = cudaMemcpyHostToDevice;
+  check(cudaMemcpy3D(&cp), what);
+}
+
 template <class T>
 struct DeviceBuffer {
   T* ptr = nullptr;
@@ -155,12 +165,7 @@ class CudaRenderer final : public Renderer {
     cudaChannelFormatDesc desc = cudaCreateChannelDesc<uint16_t>();
     cudaExtent ext = make_cudaExtent(size_t(v.dims.x), size_t(v.dims.y), size_t(v.dims.z));
     check(cudaMalloc3DArray(&array_, &desc, ext), "cudaMalloc3DArray (volume larger than GPU memory?)");
-    cudaMemcpy3DParms cp{};
-    cp.srcPtr = make_cudaPitchedPtr(q.data(), size_t(v.dims.x) * sizeof(uint16_t), size_t(v.dims.x), size_t(v.dims.y));
-    cp.dstArray = array_;
-    cp.extent = ext;
-    cp.kind = cudaMemcpyHostToDevice;
-    check(cudaMemcpy3D(&cp), "volume upload");
+    upload_3d(array_, q.data(), sizeof(uint16_t), v.dims, "volume upload");
     cudaResourceDesc res{};
     res.resType = cudaResourceTypeArray;
     res.res.array.array = array_;
@@ -354,12 +359,7 @@ class CudaRenderer final : public Renderer {
       }
       cudaArray_t level = nullptr;
       check(cudaGetMipmappedArrayLevel(&level, prefilter_array_, unsigned(m)), "cudaGetMipmappedArrayLevel");
-      cudaMemcpy3DParms cp{};
-      cp.srcPtr = make_cudaPitchedPtr(texels.data(), size_t(d.x) * 4 * sizeof(__half), size_t(d.x), size_t(d.y));
-      cp.dstArray = level;
-      cp.extent = make_cudaExtent(size_t(d.x), size_t(d.y), size_t(d.z));
-      cp.kind = cudaMemcpyHostToDevice;
-      check(cudaMemcpy3D(&cp), "prefilter level upload");
+      upload_3d(level, texels.data(), 4 * sizeof(__half), d, "prefilter level upload");
     }
     cudaResourceDesc res{};
     res.resType = cudaResourceTypeMipmappedArray;
