@@ -75,11 +75,13 @@ bool RockPlayer::step(const RockHost& host, const RockSettings& s, float focus_m
       host.read_image(img);
       cache_.store(pose, img);
       refined_ = 0;
-      if (cache_.complete()) start_ns_ = now_ns;  // playback starts in the middle of the swing
+      // Playback starts in the middle of the swing at its first present, however long this last render took.
+      if (cache_.complete()) playback_starting_ = true;
       if (host.progress) host.progress(cache_.ready(), s.poses);
     }
     return false;
   }
+  if (playback_starting_) start_ns_ = now_ns, playback_starting_ = false;
   const int pose = rock_pose_at(s, double(now_ns - start_ns_) * 1e-9);
   if (pose == shown_) {  // the screen already shows it: look again in a quarter of a pose's time
     if (host.wait) host.wait(0.25 * s.period_s / (2.0 * s.poses));

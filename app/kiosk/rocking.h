@@ -75,7 +75,8 @@ class RockPlayer {
   bool active_ = false;
   int refined_ = 0, shown_ = -1;
   long presented_ = 0;
-  std::int64_t start_ns_ = 0;
+  std::int64_t start_ns_ = 0;   // the swing's phase 0
+  bool playback_starting_ = false;  // the cache just filled: the next step's time is phase 0
 };
 
 // Reads the [rocking] defaults into the rocking controls (camera.rock_amplitude, _period, _axis).
