@@ -103,11 +103,10 @@ FDVR_HD FDVR_INLINE Vec4 prefilter_sample(const PrefilterView& pf, Vec3 index_po
   const Vec3 u{(index_pos.x + 0.5f) * pf.inv_volume_dims.x, (index_pos.y + 0.5f) * pf.inv_volume_dims.y,
                (index_pos.z + 0.5f) * pf.inv_volume_dims.z};
   m = clampf(m, 0.f, float(pf.levels - 1));
-  int a = int(m);
-  if (a > pf.levels - 2) a = pf.levels - 2 < 0 ? 0 : pf.levels - 2;
+  const int a = clampi(int(m), 0, pf.levels - 2 > 0 ? pf.levels - 2 : 0);  // the finer of the two levels read
   const float w = m - float(a);
   const Vec4 v0 = prefilter_trilinear(pf.level[a], pf.dims[a], u);
-  if (!(w > 0.f) || a + 1 >= pf.levels) return v0;
+  if (!(w > 0.f)) return v0;  // also every read of a one-level pyramid (m is clamped to 0)
   return lerp4(v0, prefilter_trilinear(pf.level[a + 1], pf.dims[a + 1], u), w);
 }
 

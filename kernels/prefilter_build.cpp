@@ -18,29 +18,26 @@ PrefilterView PrefilterPyramid::view() const {
   return v;
 }
 
-bool PrefilterKey::operator==(const PrefilterKey& o) const {
-  if (transfer_generation != o.transfer_generation || step_mm != o.step_mm || clip_plane_count != o.clip_plane_count)
-    return false;
+bool PrefilterStamp::current(const RenderParams& p) const {
   auto same3 = [](Vec3 a, Vec3 b) { return a.x == b.x && a.y == b.y && a.z == b.z; };
-  if (!same3(crop_lo, o.crop_lo) || !same3(crop_hi, o.crop_hi)) return false;
-  if (empty_rgba.x != o.empty_rgba.x || empty_rgba.y != o.empty_rgba.y || empty_rgba.z != o.empty_rgba.z)
+  if (!valid_ || step_mm_ != p.step_mm || clip_plane_count_ != p.clip_plane_count) return false;
+  if (!same3(crop_lo_, p.crop_lo) || !same3(crop_hi_, p.crop_hi)) return false;
+  if (!same3({empty_rgba_.x, empty_rgba_.y, empty_rgba_.z}, {p.empty_rgba.x, p.empty_rgba.y, p.empty_rgba.z}))
     return false;
-  for (int i = 0; i < clip_plane_count; ++i)
-    if (!same3(clip_planes[i].normal, o.clip_planes[i].normal) || clip_planes[i].offset != o.clip_planes[i].offset)
+  for (int i = 0; i < clip_plane_count_; ++i)
+    if (!same3(clip_planes_[i].normal, p.clip_planes[i].normal) || clip_planes_[i].offset != p.clip_planes[i].offset)
       return false;
   return true;
 }
 
-PrefilterKey PrefilterKey::of(const RenderParams& p, uint64_t transfer_generation) {
-  PrefilterKey k;
-  k.transfer_generation = transfer_generation;
-  k.step_mm = p.step_mm;
-  k.crop_lo = p.crop_lo;
-  k.crop_hi = p.crop_hi;
-  k.clip_plane_count = p.clip_plane_count;
-  for (int i = 0; i < p.clip_plane_count; ++i) k.clip_planes[i] = p.clip_planes[i];
-  k.empty_rgba = p.empty_rgba;
-  return k;
+void PrefilterStamp::set(const RenderParams& p) {
+  valid_ = true;
+  step_mm_ = p.step_mm;
+  crop_lo_ = p.crop_lo;
+  crop_hi_ = p.crop_hi;
+  clip_plane_count_ = p.clip_plane_count;
+  for (int i = 0; i < p.clip_plane_count; ++i) clip_planes_[i] = p.clip_planes[i];
+  empty_rgba_ = p.empty_rgba;
 }
 
 namespace {

@@ -1,7 +1,6 @@
 // Builds the classified pyramid the prefiltered estimator reads (prefilter.h), on the host, for either backend.
 #pragma once
 
-#include <cstdint>
 #include <vector>
 
 #include "prefilter.h"
@@ -19,16 +18,21 @@ struct PrefilterPyramid {
   PrefilterView view() const;
 };
 
-// What a pyramid depends on besides the volume and the TF: a frame whose key differs needs a new one.
-struct PrefilterKey {
-  uint64_t transfer_generation = ~uint64_t(0);
-  float step_mm = -1.f;
-  Vec3 crop_lo, crop_hi;
-  int clip_plane_count = 0;
-  ClipPlane clip_planes[kMaxClipPlanes] = {};
-  Vec4 empty_rgba;
-  bool operator==(const PrefilterKey& o) const;
-  static PrefilterKey of(const RenderParams& p, uint64_t transfer_generation);
+// What a renderer's pyramid was built for besides the volume and the TF (whose changes call invalidate()): the
+// step, crop box, clip planes and edge colour. A frame for which current() is false needs a new pyramid.
+class PrefilterStamp {
+ public:
+  bool current(const RenderParams& p) const;
+  void set(const RenderParams& p);
+  void invalidate() { valid_ = false; }
+
+ private:
+  bool valid_ = false;
+  float step_mm_ = 0.f;
+  Vec3 crop_lo_, crop_hi_;
+  int clip_plane_count_ = 0;
+  ClipPlane clip_planes_[kMaxClipPlanes] = {};
+  Vec4 empty_rgba_;
 };
 
 // Classifies every voxel centre at the frame's nominal step (tf must carry rgba_nominal for p.step_mm): colour minus

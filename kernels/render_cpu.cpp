@@ -30,7 +30,7 @@ class CpuRenderer final : public Renderer {
     volume_ = &v;
     sampler_ = {};
     static_cast<CpuSampler&>(sampler_) = {v.voxels.data(), v.dims.x, v.dims.y, v.dims.z};
-    prefilter_key_ = {};
+    prefilter_stamp_.invalidate();
     skip_map_.build_minmax(v);
     volume16_built_ = false;  // built on the first frame the packet caster renders
     direct_.step_mm = -1.f;
@@ -38,7 +38,7 @@ class CpuRenderer final : public Renderer {
   }
   void set_transfer(const TransferTable& t) override {
     table_ = t;
-    ++transfer_generation_;
+    prefilter_stamp_.invalidate();
     alpha_ds_ = -1.f;
     skip_map_.invalidate();
     direct_.step_mm = -1.f;
@@ -71,13 +71,10 @@ class CpuRenderer final : public Renderer {
       if (skip_map_.update(table_)) brick32_.clear();
       skip = skip_map_.view(reach);
     }
-    if (variant.sampling == KernelSampling::Prefiltered) {
-      const PrefilterKey key = PrefilterKey::of(p, transfer_generation_);
-      if (!(key == prefilter_key_)) {
-        build_prefilter_pyramid(*volume_, tf, p, prefilter_);
-        prefilter_key_ = key;
-        sampler_.prefilter = prefilter_.view();
-      }
+    if (variant.sampling == KernelSampling::Prefiltered && !prefilter_stamp_.current(p)) {
+      build_prefilter_pyramid(*volume_, tf, p, prefilter_);
+      prefilter_stamp_.set(p);
+      sampler_.prefilter = prefilter_.view();
     }
     if (!p.cpu_reference_path && variant.sampling == KernelSampling::None && !volume16_built_) {
       volume16_.build(*volume_);
@@ -208,8 +205,7 @@ class CpuRenderer final : public Renderer {
   TransferTable table_;
   EmptySpaceMap skip_map_;
   PrefilterPyramid prefilter_;       // for the prefiltered estimator, built on its first frame
-  PrefilterKey prefilter_key_;       // what it was built for (default: nothing)
-  uint64_t transfer_generation_ = 0;
+  PrefilterStamp prefilter_stamp_;   // what it was built for
   std::vector<Vec4> rgba_nominal_;  // per-entry colour and opacity at alpha_ds_
   float alpha_ds_ = -1.f;
   Image frame_;

@@ -183,7 +183,7 @@ class CudaRenderer final : public Renderer {
   void set_transfer(const TransferTable& t) override {
     GreenScope scope(green_.get());
     table_ = t;
-    ++transfer_generation_;
+    prefilter_stamp_.invalidate();
     tf_rgb_.upload(reinterpret_cast<const float4*>(t.rgb_sigma.data()), t.rgb_sigma.size());
     tf_blur_.upload(t.blur.data(), t.blur.size());
     skip_map_.invalidate();
@@ -213,17 +213,14 @@ class CudaRenderer final : public Renderer {
     tf.rgba_nominal = reinterpret_cast<const Vec4*>(tf_rgba_nominal_.ptr);
     tf.nominal_ds = p.step_mm;
     const KernelVariant variant = select_variant(p);
-    if (variant.sampling == KernelSampling::Prefiltered) {
-      const PrefilterKey key = PrefilterKey::of(p, transfer_generation_);
-      if (!(key == prefilter_key_)) {
-        TransferTableView host_tf = table_.view();
-        host_tf.rgba_nominal = rgba_nominal_host_.data();
-        host_tf.nominal_ds = p.step_mm;
-        PrefilterPyramid pyramid;
-        build_prefilter_pyramid(*volume_, host_tf, p, pyramid);
-        upload_prefilter(pyramid);
-        prefilter_key_ = key;
-      }
+    if (variant.sampling == KernelSampling::Prefiltered && !prefilter_stamp_.current(p)) {
+      TransferTableView host_tf = table_.view();
+      host_tf.rgba_nominal = rgba_nominal_host_.data();
+      host_tf.nominal_ds = p.step_mm;
+      PrefilterPyramid pyramid;  // host memory only until it is uploaded
+      build_prefilter_pyramid(*volume_, host_tf, p, pyramid);
+      upload_prefilter(pyramid);
+      prefilter_stamp_.set(p);
     }
     RaycastLaunch a;
     a.p = p;
@@ -332,7 +329,7 @@ class CudaRenderer final : public Renderer {
     sampler_.prefilter = 0;
     sampler_.levels = 0;
     prefilter_array_ = nullptr;
-    prefilter_key_ = {};
+    prefilter_stamp_.invalidate();
   }
 
   // The classified pyramid as a mipmapped half-float RGBA texture (CudaSampler::sample_prefiltered): its levels'
@@ -383,8 +380,7 @@ class CudaRenderer final : public Renderer {
   const Volume* volume_ = nullptr;  // the host volume, which must outlive its use (the prefilter pyramid's source)
   cudaArray_t array_ = nullptr;
   cudaMipmappedArray_t prefilter_array_ = nullptr;
-  PrefilterKey prefilter_key_;
-  uint64_t transfer_generation_ = 0;
+  PrefilterStamp prefilter_stamp_;  // what the uploaded pyramid was built for
   std::vector<Vec4> rgba_nominal_host_;
   CudaSampler sampler_;
   TransferTable table_;
