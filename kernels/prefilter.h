@@ -20,13 +20,15 @@
 // - clipped first and last segments take the mean opacity through the segment-length law (the kernel takes the law
 //   per point and then the mean);
 // - shading lights the blurred colour with the centre's gradient (the kernel lights every point);
-// - crop box and clip planes are baked into the pyramid per voxel centre, so a changed crop rebuilds it.
+// - crop box and clip planes are baked into the pyramid per voxel centre, so a changed crop rebuilds it;
+// - with DoF alone, one read stands for up to 16 steps of the grid where the footprint is wide (PrefilterStride).
 // Empty-space skipping stays exact: a region whose bricks are all TF-empty holds exactly zero in the pyramid, and
 // the skip reach covers the fetch's whole support (prefilter_reach_voxels), so skipping on renders the image of
 // skipping off bit for bit.
 #pragma once
 
 #include "common.h"
+#include "lens.h"
 
 namespace fdvr {
 
@@ -109,5 +111,71 @@ FDVR_HD FDVR_INLINE Vec4 prefilter_sample(const PrefilterView& pf, Vec3 index_po
   if (!(w > 0.f)) return v0;  // also every read of a one-level pyramid (m is clamped to 0)
   return lerp4(v0, prefilter_trilinear(pf.level[a + 1], pf.dims[a + 1], u), w);
 }
+
+// Larger steps through blurred stretches (DoF only): one read of the pyramid stands for up to 2^L consecutive
+// segments of the ray's step grid, where the footprint is wide enough that the box-filtered field hardly changes
+// over the stride. The strides are dyadic blocks of the grid's global index, so the step grid stays the one full
+// focus uses: a stride ends on grid boundaries, in-focus steps are untouched, and the segment lengths still
+// telescope. A block of 2^L segments is one stride when it "fits" and its parent block does not. Fitting is
+// monotone (a block that fits has halves that fit), so the strides are a partition of the grid that depends on the
+// ray alone, never on where a march entered it: a march that resumes after an empty-space jump at the start of the
+// stride that holds its landing point takes the very steps of a march that never jumped, and skipping stays exact.
+//
+// What it changes in the image's statistics: a stride composites the mean opacity a of its midpoint's read over its
+// whole length, 1 - (1 - a)^m for m segments, where one read per segment composites the product of m reads that
+// differ only by the change of the box-filtered field over at most 1 / kPrefilterStridesPerFootprint of the
+// footprint along the ray.
+constexpr float kPrefilterStridesPerFootprint = 2.f;  // a stride spans at most half the footprint
+constexpr int kPrefilterMaxStrideLog2 = 4;            // at most 16 segments a read
+
+struct PrefilterStride {
+  DepthBlur blur;            // the ray's blur by depth
+  float sharpest = 0;        // the depth of least blur on the ray, focus / k (k <= 0: none, the level falls all along)
+  float depth_per_index = 0; // camera depth per unit of grid index: step * cos_theta
+  float depth_shift = 0;     // the grid's boundary b(g) lies at depth (g + shift) * depth_per_index
+  float kernel_voxels = 0;   // kernel point spacing in voxels at unit depth (prefilter_footprint's s per depth)
+  float step_voxels = 1;     // one grid segment's length in voxels
+  int max_log2 = 0;          // strides of at most 2^max_log2 segments
+
+  // max_stride: RenderParams::prefilter_max_stride, capped at 2^kPrefilterMaxStrideLog2.
+  FDVR_HD static PrefilterStride make(const DepthBlur& blur, float depth_per_index, float depth_shift,
+                                      float kernel_voxels, float step_voxels, int max_stride) {
+    PrefilterStride st;
+    st.blur = blur;
+    st.sharpest = blur.k > 0.f ? blur.focus / blur.k : -1.f;
+    st.depth_per_index = depth_per_index;
+    st.depth_shift = depth_shift;
+    st.kernel_voxels = kernel_voxels;
+    st.step_voxels = step_voxels;
+    while (st.max_log2 < kPrefilterMaxStrideLog2 && (2 << st.max_log2) <= max_stride) ++st.max_log2;
+    return st;
+  }
+
+  // Whether the block of 2^L segments from global grid index g0 fits: the footprint, at the least blur anywhere in
+  // the block and at its nearest depth (a lower bound over the block), spans kPrefilterStridesPerFootprint blocks.
+  // The least blur lies at the point nearest to the ray's focus depth (the level falls towards it and grows beyond).
+  FDVR_HD FDVR_INLINE bool fits(int g0, int L) const {
+    // Both ends from the index, so a block's end is the same float as its second half's end.
+    const float La = (float(g0) + depth_shift) * depth_per_index;
+    const float Lb = (float(g0 + (1 << L)) + depth_shift) * depth_per_index;
+    if (!(La > 0.f)) return false;
+    const float least = sharpest > 0.f ? clampf(sharpest, La, Lb) : Lb;
+    const int n = blur.level(least);
+    if (n <= 1) return false;
+    return prefilter_footprint(n, kernel_voxels * La) >= kPrefilterStridesPerFootprint * float(1 << L) * step_voxels;
+  }
+  // The first grid index of the stride that holds index g.
+  FDVR_HD FDVR_INLINE int start_of(int g) const {
+    int L = 0;
+    while (L < max_log2 && fits(g & ~((2 << L) - 1), L + 1)) ++L;
+    return g & ~((1 << L) - 1);
+  }
+  // The segments in the stride that starts at index g (a start that start_of gave, or the end of a stride).
+  FDVR_HD FDVR_INLINE int segments_from(int g) const {
+    int L = 0;
+    while (L < max_log2 && (g & ((2 << L) - 1)) == 0 && fits(g, L + 1)) ++L;
+    return 1 << L;
+  }
+};
 
 }  // namespace fdvr

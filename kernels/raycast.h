@@ -289,19 +289,30 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
     // Segment boundaries come from the index alone, b(s) = (kf + s + jitter - 1/2) * step, so neighbouring
     // segments share their boundary float exactly and the lengths telescope to t1 - t0 even 10^4 steps out.
     const float shift = jitter - 0.5f;
-    for (int s = 0; s < p.max_steps; ++s) {
-      const float ga = (kf + float(s) + shift) * step, gb = (kf + float(s + 1) + shift) * step;
+    // DoF alone knows the blur level from the depth before fetching anything.
+    constexpr bool kDepthOnly = kBlur && Dof && !Tfbb;
+    // The prefiltered estimator strides through blurred stretches, m segments of the grid a read (PrefilterStride);
+    // every other method takes one segment a step.
+    PrefilterStride stride;
+    bool striding = false;
+    if constexpr (kPrefiltered && kDepthOnly) {
+      striding = p.prefilter_max_stride > 1 && vol.prefilter_levels() > 0;
+      stride = PrefilterStride::make(depth_blur, step * ray.cos_theta, shift, kernel_voxels, length(ray.dir_i) * step,
+                                     p.prefilter_max_stride);
+      if (striding) kf = float(stride.start_of(int(kf)));  // the march begins at a stride's start
+    }
+    for (int s = 0, m = 1; s < p.max_steps; s += m) {
+      if constexpr (kPrefiltered && kDepthOnly) m = striding ? stride.segments_from(int(kf) + s) : 1;
+      const float ga = (kf + float(s) + shift) * step, gb = (kf + float(s + m) + shift) * step;
       const float ta = maxf(ga, ray.t0), tb = minf(gb, ray.t1);
       if (ta >= t_end) break;
       if (!(tb > ta)) continue;
-      // A segment the ray's ends do not clip is one whole step: its float length gb - ga differs from the step
-      // only by the rounding of its two boundaries (so it almost never equals it), and taking the step itself
-      // lets it use the frame's per-step opacity table instead of an exponential. The lengths still add up to
-      // t1 - t0 to within the rounding of the two outermost boundaries.
-      const float ds = (ta == ga && tb == gb) ? step : tb - ta, t = 0.5f * (ta + tb);
+      // A segment the ray's ends do not clip is m whole steps: its float length gb - ga differs from that only by
+      // the rounding of its two boundaries (so it almost never equals it), and taking the steps themselves lets
+      // a one-segment step use the frame's per-step opacity table instead of an exponential. The lengths still
+      // add up to t1 - t0 to within the rounding of the two outermost boundaries.
+      const float ds = (ta == ga && tb == gb) ? step * float(m) : tb - ta, t = 0.5f * (ta + tb);
       Vec3 x = ray.origin_i + ray.dir_i * t;
-      // DoF alone knows the blur level from the depth before fetching anything.
-      constexpr bool kDepthOnly = kBlur && Dof && !Tfbb;
       int n_depth = 1;
       if constexpr (kBlur && Dof) n_depth = depth_blur.level(t * ray.cos_theta);
       // The centre's own segment: clipped to the unwidened interval on DoF rays (see in_t0 above).
@@ -343,8 +354,12 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
               }
               t_jump = maxf(t_far, t_exit);
             }
-            float s_next = ceilf(t_jump / step - jitter - kf);
-            if (s_next > float(s)) s = int(s_next) - 1;
+            // Resume at the segment that holds t_jump (a striding march at the start of the stride that holds it,
+            // so it takes the strides of a march that never jumped); the loop adds m.
+            int next = int(ceilf(t_jump / step - jitter - kf));
+            if constexpr (kPrefiltered && kDepthOnly)
+              if (striding) next = stride.start_of(int(kf) + next) - int(kf);
+            s = (next > s + m ? next : s + m) - m;
             continue;
           }
           // Within the kernel's reach: march the brick without looking the grid up again at every step.

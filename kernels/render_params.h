@@ -73,6 +73,9 @@ struct RenderParams {
   // occupancy by this much when blur is active.
   float blur_reach_index = 0.f;
   bool empty_space_skipping = true;
+  // Prefiltered estimator, DoF only: the most grid steps one blurred read may stand for (a power of two; 1: one read
+  // per grid step). See PrefilterStride (prefilter.h).
+  int prefilter_max_stride = 16;
   // CPU backend only: render with the per-pixel reference caster even where the SIMD packet caster applies
   // (kernels/cpu_packet.h); the CUDA backend ignores it.
   bool cpu_reference_path = false;

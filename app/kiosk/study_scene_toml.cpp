@@ -123,6 +123,7 @@ std::string scene_to_toml(const Scene& s, const std::string& relative_to_dir, bo
   if (s.quality.empty_space_skipping == SkipMode::Auto) quality.insert("empty_space_skipping", "auto");
   else quality.insert("empty_space_skipping", s.quality.empty_space_skipping == SkipMode::On);
   quality.insert("cpu_caster", s.quality.cpu_caster);
+  quality.insert("prefilter_stride", s.quality.prefilter_stride);
   root.insert("quality", quality);
 
   std::ostringstream out;

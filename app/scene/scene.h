@@ -84,6 +84,7 @@ struct QualitySpec {
   bool jitter = true;
   SkipMode empty_space_skipping = SkipMode::Auto;  // jump over bricks the TF makes fully transparent (image unchanged)
   std::string cpu_caster = "simd";   // CPU full focus: "simd" (packet caster) or "reference" (per-pixel caster)
+  int prefilter_stride = 16;         // prefiltered DoF: most grid steps one blurred read stands for (1, 2, 4, 8, 16)
 };
 
 struct Scene {

@@ -196,6 +196,7 @@ RenderParams build_render_params(const Scene& s, const Volume& v) {
   if (std::max(n_dof, n_tfbb) > 1) p.blur_reach_index = reach_index(std::max(n_dof, n_tfbb));
   p.empty_space_skipping = s.quality.empty_space_skipping != SkipMode::Off;  // "auto": on, unless a tool times it
   p.cpu_reference_path = s.quality.cpu_caster == "reference";
+  p.prefilter_max_stride = s.quality.prefilter_stride;
   return p;
 }
 

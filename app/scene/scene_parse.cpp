@@ -177,6 +177,9 @@ void parse_quality(TomlReader r, QualitySpec& q) {
       r.fail("empty_space_skipping", "must be true, false or \"auto\"");
   }
   q.cpu_caster = r.choice("cpu_caster", q.cpu_caster, {"simd", "reference"});
+  q.prefilter_stride = r.integer("prefilter_stride", q.prefilter_stride, 1, 16);
+  if ((q.prefilter_stride & (q.prefilter_stride - 1)) != 0)
+    r.fail("prefilter_stride", "must be 1, 2, 4, 8 or 16 (a stride is a power of two of grid steps)");
   r.finish();
 }
 

@@ -196,6 +196,59 @@ TEST(PrefilterFootprint, MatchesTheKernelsSpreadAndBoundsItsReach) {
   EXPECT_EQ(prefilter_footprint(2, 0.1f), 1.f) << "at least one voxel";
 }
 
+// A ray's strides through near blur, the in-focus band and far blur, for an untilted plane of focus, one tilted
+// (k = 1.3) and one tilted past the ray (k < 0: the level falls with depth all along it).
+std::vector<PrefilterStride> stride_cases() {
+  LensParams lens;
+  lens.aperture_mm = 60.f;
+  lens.focus_mm = 500.f;
+  lens.half_range_mm = 10.f;
+  lens.pixel_pitch = 0.0016f;
+  lens.n_max = 30;
+  std::vector<PrefilterStride> out;
+  for (float k : {1.f, 1.3f, -0.2f}) {
+    // A 0.5 mm step on a ray 11 degrees off the axis; one pixel at unit depth over 0.6 mm voxels.
+    out.push_back(PrefilterStride::make(DepthBlur::make(lens, k, 1.f), 0.5f * 0.98f, -0.3f, 0.0016f / 0.6f, 0.5f / 0.6f,
+                                        1 << kPrefilterMaxStrideLog2));
+  }
+  return out;
+}
+
+TEST(PrefilterStride, IsAPartitionOfTheGridThatAnyLandingPointFindsAgain) {
+  for (const PrefilterStride& st : stride_cases()) {
+    int longest = 1, singles = 0;
+    const int g_end = 4000;  // depth 0 to 1960 mm: near blur, the band at 500 / k, far blur
+    for (int g = st.start_of(-1); g < g_end;) {
+      const int m = st.segments_from(g);
+      ASSERT_TRUE(m >= 1 && m <= (1 << kPrefilterMaxStrideLog2) && (m & (m - 1)) == 0) << m;
+      EXPECT_EQ(g % m, 0) << "a stride is a dyadic block of the grid";
+      for (int h = g; h < g + m; ++h) ASSERT_EQ(st.start_of(h), g) << "a march landing at " << h << " (k " << st.blur.k << ")";
+      if (m > 1) {
+        // Brute force over the stride's own grid boundaries: every one is blurred, and its footprint there spans
+        // kPrefilterStridesPerFootprint strides.
+        for (int h = g; h <= g + m; ++h) {
+          const float Lp = (float(h) + st.depth_shift) * st.depth_per_index;
+          const int n = st.blur.level(Lp);
+          EXPECT_GT(n, 1) << "a stride never crosses the in-focus band";
+          EXPECT_GE(prefilter_footprint(n, st.kernel_voxels * Lp), kPrefilterStridesPerFootprint * float(m) * st.step_voxels)
+              << "depth " << Lp << " stride " << m;
+        }
+      } else {
+        ++singles;
+      }
+      longest = std::max(longest, m);
+      g += m;
+    }
+    EXPECT_EQ(longest, 1 << kPrefilterMaxStrideLog2) << "k " << st.blur.k << ": wide blur takes the longest strides";
+    EXPECT_GT(singles, 0) << "sharp and lightly blurred depths take one segment a read";
+  }
+  PrefilterStride off = stride_cases()[0];
+  off = PrefilterStride::make(off.blur, off.depth_per_index, off.depth_shift, off.kernel_voxels, off.step_voxels, 1);
+  for (int g = 0; g < 4000; g += 7) EXPECT_EQ(off.segments_from(off.start_of(g)), 1) << "quality.prefilter_stride = 1";
+  EXPECT_EQ(PrefilterStride::make(off.blur, 1.f, 0.f, 1.f, 1.f, 12).max_log2, 3) << "12 allows strides up to 8";
+  EXPECT_EQ(PrefilterStride::make(off.blur, 1.f, 0.f, 1.f, 1.f, 1 << 20).max_log2, kPrefilterMaxStrideLog2);
+}
+
 std::vector<std::string> with(std::vector<std::string> o, const std::string& extra) {
   o.push_back(extra);
   return o;
@@ -209,7 +262,11 @@ TEST(Prefiltered, EmptySpaceSkippingNeverChangesTheImage) {
                                      {"effects.dof=\"prefiltered\"", "lens.aperture_mm=60",
                                       "clip.crop_min=[0.2, 0.1, 0.3]"},
                                      // odd dims: levels rounded down, a wider support (ItsSupportIsWhatAReadCanSee)
-                                     {"effects.dof=\"prefiltered\"", "lens.aperture_mm=60", "volume.phantom_size=61"}}) {
+                                     {"effects.dof=\"prefiltered\"", "lens.aperture_mm=60", "volume.phantom_size=61"},
+                                     // strides on a tilted plane of focus; and one read a step
+                                     {"effects.dof=\"prefiltered\"", "lens.aperture_mm=60", "lens.tilt_x_deg=25"},
+                                     {"effects.dof=\"prefiltered\"", "lens.aperture_mm=60",
+                                      "quality.prefilter_stride=1"}}) {
     test::Rendered a = test::render_scene(test::kSmallAngio, o);
     test::Rendered b = test::render_scene(test::kSmallAngio, with(o, "quality.empty_space_skipping=false"));
     EXPECT_TRUE(test::bit_identical(a.image, b.image)) << o[1] << " " << o.back();
@@ -224,15 +281,26 @@ TEST(Prefiltered, BlursTowardsTheFullKernelWithFewerFetchesThanTheThesisMethod) 
   const test::Rendered truth = test::render_scene(test::kSmallAngio, with(o, "effects.dof=\"full-kernel\""));
   const test::Rendered sharp = test::render_scene(test::kSmallAngio, with(o, "effects.dof=\"off\""));
   const test::Rendered pre = test::render_scene(test::kSmallAngio, with(o, "effects.dof=\"prefiltered\""));
+  const test::Rendered pre1 =
+      test::render_scene(test::kSmallAngio, with(with(o, "effects.dof=\"prefiltered\""), "quality.prefilter_stride=1"));
   const test::Rendered sto = test::render_scene(test::kSmallAngio, with(o, "effects.dof=\"stochastic\""));
   const double e_sharp = test::rmse(sharp.image, truth.image), e_pre = test::rmse(pre.image, truth.image);
-  std::printf("[prefiltered] RMSE against the full kernel: full focus %.4f, prefiltered %.4f, stochastic %.4f\n",
-              e_sharp, e_pre, test::rmse(sto.image, truth.image));
+  const double e_pre1 = test::rmse(pre1.image, truth.image);
+  std::printf("[prefiltered] RMSE against the full kernel: full focus %.4f, prefiltered %.4f (a read a step %.4f), "
+              "stochastic %.4f; steps: prefiltered %.3fx a read a step\n",
+              e_sharp, e_pre, e_pre1, test::rmse(sto.image, truth.image),
+              double(pre.stats.steps) / double(pre1.stats.steps));
   EXPECT_LT(e_pre, 0.5 * e_sharp) << "it must estimate the blur, not leave the image sharp";
+  EXPECT_LT(e_pre1, 0.5 * e_sharp);
   // One pyramid read per blurred step against the thesis's reflected pair of kernel points (the step counts differ
   // only where early termination comes a step sooner or later).
-  EXPECT_LE(double(pre.stats.kernel_fetches), 0.5 * double(sto.stats.kernel_fetches) * 1.01);
-  EXPECT_NEAR(double(pre.stats.steps), double(sto.stats.steps), 0.01 * double(sto.stats.steps));
+  EXPECT_LE(double(pre1.stats.kernel_fetches), 0.5 * double(sto.stats.kernel_fetches) * 1.01);
+  EXPECT_NEAR(double(pre1.stats.steps), double(sto.stats.steps), 0.01 * double(sto.stats.steps));
+  // Strides through the blurred stretches: fewer steps, and the image of one read a step, up to the change of the
+  // box-filtered field over half a footprint.
+  EXPECT_LT(double(pre.stats.steps), 0.8 * double(pre1.stats.steps));
+  EXPECT_LT(e_pre, 1.1 * e_pre1) << "a stride costs almost no accuracy";
+  EXPECT_LT(test::rmse(pre.image, pre1.image), 0.25 * e_pre1);
   // Deterministic: a second frame changes nothing.
   const test::Rendered two = test::render_scene(test::kSmallAngio, with(o, "effects.dof=\"prefiltered\""),
                                                 Backend::Cpu, 2);
