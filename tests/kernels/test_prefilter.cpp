@@ -6,6 +6,7 @@
 
 #include "kernels/prefilter_build.h"
 #include "kernels/raycast.h"
+#include "platform/error.h"
 #include "render_helpers.h"
 
 namespace fdvr {
@@ -247,6 +248,22 @@ TEST(PrefilterStride, IsAPartitionOfTheGridThatAnyLandingPointFindsAgain) {
   for (int g = 0; g < 4000; g += 7) EXPECT_EQ(off.segments_from(off.start_of(g)), 1) << "quality.prefilter_stride = 1";
   EXPECT_EQ(PrefilterStride::make(off.blur, 1.f, 0.f, 1.f, 1.f, 12).max_log2, 3) << "12 allows strides up to 8";
   EXPECT_EQ(PrefilterStride::make(off.blur, 1.f, 0.f, 1.f, 1.f, 1 << 20).max_log2, kPrefilterMaxStrideLog2);
+}
+
+// quality.prefilter_stride: a power of two from 1 to 16; anything else is refused with the key's name.
+TEST(PrefilterStride, TheSceneKeyTakesPowersOfTwoUpTo16) {
+  for (const char* good : {"1", "2", "4", "8", "16"}) {
+    const Scene s = parse_scene_text(apply_overrides(test::kSmallAngio, {std::string("quality.prefilter_stride=") + good}), "t");
+    EXPECT_EQ(s.quality.prefilter_stride, std::stoi(good));
+  }
+  for (const char* bad : {"0", "3", "12", "32", "-4", "2.5", "\"8\""}) {
+    try {
+      parse_scene_text(apply_overrides(test::kSmallAngio, {std::string("quality.prefilter_stride=") + bad}), "t");
+      ADD_FAILURE() << bad << " must be refused";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("quality.prefilter_stride"), std::string::npos) << e.what();
+    }
+  }
 }
 
 std::vector<std::string> with(std::vector<std::string> o, const std::string& extra) {
