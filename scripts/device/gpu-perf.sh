@@ -19,7 +19,8 @@
 # Usage (source tree in SRC, default .; scans in DATA, default .device-data; header-only deps in .deps):
 #   SRC=. bash scripts/device/gpu-perf.sh [lease|full]
 # lease (default): the list above within DEADLINE_S seconds (default 560) of the start, build included;
-# ratios: only the n = 30 and thesis-blur steps (and the baseline's, with BASE_SRC);
+# ratios: only the n = 30 and thesis-blur steps, the prefiltered strides against one read a step
+#   (prefilter-stride16/, prefilter-stride1/), and the baseline's n = 30 with BASE_SRC;
 # full: the same with 5 repeats and no deadline (for a call that has the whole 10 minutes to spare after a build).
 # Everything lands in $OUT (8 files at most): perf.log, build.log, registers.txt and reports.tgz, which is
 # re-packed after every step (the plots and report.md/json of each).
@@ -110,6 +111,15 @@ for a in 40 120 200 300; do
   bench "n-thesis-$a" --backends cuda --scenes phantom-thesis --sizes 512x512 --methods full-focus,stochastic,full-kernel \
     --texture-ceiling none --set quality.empty_space_skipping=false --set lens.aperture_mm=$a
 done
+# The prefiltered estimator's strides against one read a step (quality.prefilter_stride = 1), skipping off, in
+# the ratios call (the first call's list fills its lease).
+if [ "$mode" = ratios ]; then
+  for st in 16 1; do
+    bench "prefilter-stride$st" --backends cuda --scenes phantom-thesis,ct-angio-avm --sizes 512x512 \
+      --methods full-focus,stochastic,prefiltered,full-kernel --texture-ceiling none \
+      --set quality.empty_space_skipping=false --set quality.prefilter_stride=$st
+  done
+fi
 if [ "$mode" != ratios ]; then
 tilted=full-focus,stochastic,progressive-stochastic,full-kernel
 bench tilt --backends cuda --scenes oblique-vessel-tilted --sizes 512x512 --methods "$tilted" --progressive 2,4,8,16 \
