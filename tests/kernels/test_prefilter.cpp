@@ -243,11 +243,12 @@ TEST(PrefilterStride, IsAPartitionOfTheGridThatAnyLandingPointFindsAgain) {
     EXPECT_EQ(longest, 1 << kPrefilterMaxStrideLog2) << "k " << st.blur.k << ": wide blur takes the longest strides";
     EXPECT_GT(singles, 0) << "sharp and lightly blurred depths take one segment a read";
   }
-  PrefilterStride off = stride_cases()[0];
-  off = PrefilterStride::make(off.blur, off.depth_per_index, off.depth_shift, off.kernel_voxels, off.step_voxels, 1);
+  const PrefilterStride base = stride_cases()[0];
+  const PrefilterStride off =
+      PrefilterStride::make(base.blur, base.depth_per_index, base.depth_shift, base.kernel_voxels, base.step_voxels, 1);
   for (int g = 0; g < 4000; g += 7) EXPECT_EQ(off.segments_from(off.start_of(g)), 1) << "quality.prefilter_stride = 1";
-  EXPECT_EQ(PrefilterStride::make(off.blur, 1.f, 0.f, 1.f, 1.f, 12).max_log2, 3) << "12 allows strides up to 8";
-  EXPECT_EQ(PrefilterStride::make(off.blur, 1.f, 0.f, 1.f, 1.f, 1 << 20).max_log2, kPrefilterMaxStrideLog2);
+  EXPECT_EQ(PrefilterStride::make(base.blur, 1.f, 0.f, 1.f, 1.f, 12).max_log2, 3) << "12 allows strides up to 8";
+  EXPECT_EQ(PrefilterStride::make(base.blur, 1.f, 0.f, 1.f, 1.f, 1 << 20).max_log2, kPrefilterMaxStrideLog2);
 }
 
 // quality.prefilter_stride: a power of two from 1 to 16; anything else is refused with the key's name.
