@@ -98,7 +98,7 @@ bool packet_caster_renders(const RenderParams& p, const KernelVariant& variant, 
 #endif
   const float bin_width = float(1 << kDirectTableShift) / vol.scale, entry_width = 1.f / tf.inv_dv;
   return !p.cpu_reference_path && vol.fits && variant.sampling == KernelSampling::None && !variant.shading &&
-         p.fbcc == FbccMode::None && bin_width <= entry_width * 1.0001f;
+         !p.fbcc.on() && bin_width <= entry_width * 1.0001f;
 }
 
 }  // namespace fdvr

@@ -383,12 +383,14 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
       Sample centre = empty_sample(p);
       if (!kDepthOnly || n_depth == 1) centre = centre_sample();
       Sample out = centre;
+      int coded_level = 1;  // the blur level FBCC codes: 1 without blur
       if constexpr (kBlur) {
         float Lp = t * ray.cos_theta;
         int n = 1;
         if constexpr (Dof && Tfbb) n = combined_blur_level(centre.blur, n_depth);
         else if constexpr (Dof) n = n_depth;
         else n = centre.blur > p.lens.n_max ? p.lens.n_max : centre.blur;
+        coded_level = n;
         if (n > 1) {
           Vec3 pr = kr * Lp, pu = ku * Lp;  // one pixel of lateral offset at this depth
           if constexpr (K == KernelSampling::FullKernel) {
@@ -468,10 +470,11 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
         } else {
           window.close();
         }
-        if (p.fbcc != FbccMode::None) out.c = apply_fbcc(p.fbcc, out.c, n, p.lens.n_max, p.fbcc_strength);
-      } else {
-        if (p.fbcc != FbccMode::None) out.c = apply_fbcc(p.fbcc, out.c, 1, p.lens.n_max, p.fbcc_strength);
       }
+      // A transparent step adds exactly nothing (its weight is 0): it is neither chroma coded nor composited, so
+      // most steps of a sparse scene skip FBCC, and the image is the same.
+      if (!(out.a > 0.f)) continue;
+      if (p.fbcc.on()) out.c = p.fbcc.code(out.c, coded_level);
       float w = (1.f - acc.w) * out.a;
       acc.x += w * out.c.x;
       acc.y += w * out.c.y;

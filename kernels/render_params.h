@@ -52,8 +52,9 @@ struct RenderParams {
   int dof_max_blur = 30;         // largest DoF blur level over the volume's depth range; DoF is inactive when 1
   bool tfbb = false;             // blur from the TF material
   int tfbb_max_blur = 1;         // largest material blur level; TFBB is inactive (plain variant) when it is 1
-  FbccMode fbcc = FbccMode::None;
-  float fbcc_strength = 1.f;
+  // Focus-based chroma coding, its constants worked out from the mode, the strength and lens.n_max (scene_build);
+  // the kernels read them from the launch's parameters, so they hold no register across the march.
+  FbccCoder fbcc;
   Vec4 empty_rgba{0.5f, 0.5f, 0.5f, 0.f};  // edge highlighting colour of samples outside the volume; alpha 0
   Vec4 background{0.f, 0.f, 0.f, 1.f};
   bool shading = false;

@@ -138,8 +138,7 @@ RenderParams build_render_params(const Scene& s, const Volume& v) {
                                                      : KernelSampling::Stochastic;  // also TFBB's method with dof = off
   p.tfbb = e.tfbb;
   for (const Material& m : s.tf.materials) p.tfbb_max_blur = std::max(p.tfbb_max_blur, std::min(m.blur, ls.n_max));
-  p.fbcc = e.fbcc;
-  p.fbcc_strength = e.fbcc_strength;
+  p.fbcc = FbccCoder::make(e.fbcc, p.lens.n_max, e.fbcc_strength);
   float edge = e.edge == EdgeColor::Dark ? 0.f : (e.edge == EdgeColor::Light ? 1.f : 0.5f);
   p.empty_rgba = {edge, edge, edge, 0.f};  // alpha 0 always: a visible empty space would be fog
   p.background = {e.background.x, e.background.y, e.background.z, 1.f};

@@ -1,7 +1,12 @@
 // Design section 6 / Algorithm 4.2: focus-based chroma coding, computed by hand in the thesis's [0, 255] units.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
 #include "kernels/fbcc.h"
+#include "render_helpers.h"
 
 namespace fdvr {
 namespace {
@@ -53,6 +58,57 @@ TEST(Fbcc, OutputStaysInRangeForEveryModeAndLevel) {
           ASSERT_LE(c[i], 1.f);
         }
       }
+}
+
+// Renders the small angiography phantom over a transparent background, so each pixel is the ray's own composite:
+// its alpha is the opacity the ray gathered and its colour is premultiplied by it.
+test::Rendered render_over_nothing(const std::vector<std::string>& overrides) {
+  Scene s = parse_scene_text(apply_overrides(test::kSmallAngio, overrides), "test-scene");
+  Volume v = load_scene_volume(s);
+  test::Rendered r;
+  r.params = build_render_params(s, v);
+  r.params.background = {0.f, 0.f, 0.f, 0.f};
+  auto renderer = make_renderer(Backend::Cpu);
+  renderer->set_volume(v);
+  renderer->set_transfer(build_transfer_table(s, v));
+  renderer->render(r.params, false, &r.stats);
+  renderer->read_image(r.image);
+  return r;
+}
+
+// In full focus every step is at blur level 1, so gradient red-blue codes every visible step as full red and blue
+// 256 / (n_max - 1): a ray's red is its opacity and its blue that times the blue step, whatever the TF's colours.
+TEST(Fbcc, InFocusEveryRayIsRedByItsOwnOpacity) {
+  const test::Rendered r = render_over_nothing({"effects.fbcc=\"gradient-red-blue\"", "effects.fbcc_strength=2"});
+  const int n_max = r.params.lens.n_max;
+  const float blue = std::min(n_max > 1 ? 256.f / float(n_max - 1) : 256.f, 255.f) / 255.f;
+  int opaque = 0;
+  for (const Vec4& px : r.image.pixels) {
+    ASSERT_NEAR(px.x, px.w, 1e-5f);
+    ASSERT_NEAR(px.z, blue * px.w, 1e-5f);
+    opaque += px.w > 0.5f;
+  }
+  EXPECT_GT(opaque, 50);  // the phantom's vessels are in the picture
+}
+
+// FBCC recolours steps and nothing else: with every DoF method and coding, each ray gathers exactly the opacity
+// it gathers without it, and stops at the same step. (Full focus without FBCC goes to the SIMD packet caster, whose
+// rounding differs; the test above covers full focus.)
+TEST(Fbcc, ChangesNoOpacity) {
+  for (const char* dof : {"stochastic", "full-kernel", "prefiltered"})
+    for (const char* mode : {"gradient-red-blue", "discrete-red-blue", "discrete-yellow-cyan"}) {
+      SCOPED_TRACE(std::string(dof) + " " + mode);
+      const std::string d = std::string("effects.dof=\"") + dof + "\"";
+      const test::Rendered plain = render_over_nothing({d});
+      const test::Rendered coded = render_over_nothing({d, std::string("effects.fbcc=\"") + mode + "\""});
+      ASSERT_EQ(plain.stats.steps, coded.stats.steps);
+      double colour_change = 0.0;
+      for (size_t i = 0; i < plain.image.pixels.size(); ++i) {
+        ASSERT_EQ(plain.image.pixels[i].w, coded.image.pixels[i].w) << "pixel " << i;
+        colour_change += std::abs(plain.image.pixels[i].x - coded.image.pixels[i].x);
+      }
+      EXPECT_GT(colour_change, 1.0);  // it did recolour
+    }
 }
 
 }  // namespace
