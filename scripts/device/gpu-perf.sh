@@ -14,8 +14,8 @@
 #   tilt/       error against time for a tilted plane of focus: the oblique-vessel scene (its plane from "focus
 #               along"), and tilt-avm/: ct-angio-avm with the plane tilted 20 / -15 degrees
 #   progressive/ error against time of every method, k = 1..16 frames (the curves side by side)
-#   baseline-*/ with BASE_SRC set (a source tree of an earlier commit): that code's bench on the skip-off and
-#               skip-on cells, last, on the same GPU
+#   baseline-*/ with BASE_SRC set (a source tree of an earlier commit): that code's bench on the micro (whole GPU
+#               and 16 SMs), skip-off and skip-on cells, last, on the same GPU
 # Usage (source tree in SRC, default .; scans in DATA, default .device-data; header-only deps in .deps):
 #   SRC=. bash scripts/device/gpu-perf.sh [lease|full]
 # lease (default): the list above within DEADLINE_S seconds (default 560) of the start, build included;
@@ -61,11 +61,12 @@ grep -E "Compiling entry|Used [0-9]+ registers" "$OUT/build.log" \
 
 # The baseline (BASE_SRC: a source tree of an earlier commit) builds beside it, for a same-run before/after.
 base_src=${BASE_SRC:-}
+base_build=build-base-$(basename "${base_src:-none}")  # one build folder per baseline tree
 if [ -n "$base_src" ] && [ -d "$base_src" ]; then
-  (cmake -S "$base_src" -B build-base -G Ninja -DCMAKE_BUILD_TYPE=Release -DFOCUSDVR_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
+  (cmake -S "$base_src" -B "$base_build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFOCUSDVR_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
      -DFOCUSDVR_DICOM=OFF -DFOCUSDVR_KIOSK=OFF -DFOCUSDVR_INPUT=OFF -DFOCUSDVR_STUDY=OFF -DFOCUSDVR_TESTS=OFF \
      -DFOCUSDVR_HEADERS_DIR="$root/.deps/include" -DCMAKE_PREFIX_PATH="$root/.deps" >/tmp/gpu-perf-base-configure.log 2>&1 &&
-   cmake --build build-base --target focusdvr-bench -j"$(nproc)" >/tmp/gpu-perf-build-base.log 2>&1) &
+   cmake --build "$base_build" --target focusdvr-bench -j"$(nproc)" >/tmp/gpu-perf-build-base.log 2>&1) &
   base_pid=$!
 fi
 
@@ -132,10 +133,12 @@ bench progressive --backends cuda --scenes phantom-thesis,ct-angio-avm --sizes 5
 fi
 if [ -n "${base_pid:-}" ]; then
   # The same bench cells with the baseline's bench, after this code's, on the same GPU in the same sitting.
-  if wait "$base_pid" && [ -x build-base/app/bench/focusdvr-bench ]; then
-    bench_bin=build-base/app/bench/focusdvr-bench
+  if wait "$base_pid" && [ -x "$base_build"/app/bench/focusdvr-bench ]; then
+    bench_bin="$base_build"/app/bench/focusdvr-bench
     [ "$mode" = ratios ] && bench baseline-n30 --backends cuda --scenes phantom-thesis,ct-angio-avm "${n30[@]}" \
       --set quality.empty_space_skipping=false
+    [ "$mode" != ratios ] && bench baseline-micro --backends cuda,cuda-sm16 --scenes ct-angio-avm,phantom-large \
+      --sizes 1920x1080 --methods full-focus,stochastic,full-pipeline --texture-ceiling none
     [ "$mode" != ratios ] && bench baseline-skip-off --backends cuda --scenes phantom-thesis,ct-angio-avm --sizes 512x512,1920x1080 \
       --methods full-focus,stochastic,full-kernel --set quality.empty_space_skipping=false
     [ "$mode" != ratios ] && bench baseline-skip-on --backends cuda --scenes phantom-thesis,ct-angio-avm,phantom-large --sizes 512x512,1920x1080 \
