@@ -1,4 +1,5 @@
-// Design section 6 / Algorithm 4.2: focus-based chroma coding, computed by hand in the thesis's [0, 255] units.
+// Design section 6 / Algorithm 4.2: focus-based chroma coding, computed by hand in the thesis's [0, 255] units, and
+// what it does to a rendered frame.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -61,13 +62,15 @@ TEST(Fbcc, OutputStaysInRangeForEveryModeAndLevel) {
 }
 
 // Renders the small angiography phantom over a transparent background, so each pixel is the ray's own composite:
-// its alpha is the opacity the ray gathered and its colour is premultiplied by it.
+// its alpha is the opacity the ray gathered and its colour is premultiplied by it. Always on the reference caster,
+// which is the one that codes chroma (full focus without FBCC would otherwise go to the SIMD packet caster).
 test::Rendered render_over_nothing(const std::vector<std::string>& overrides) {
   Scene s = parse_scene_text(apply_overrides(test::kSmallAngio, overrides), "test-scene");
   Volume v = load_scene_volume(s);
   test::Rendered r;
   r.params = build_render_params(s, v);
   r.params.background = {0.f, 0.f, 0.f, 0.f};
+  r.params.cpu_reference_path = true;
   auto renderer = make_renderer(Backend::Cpu);
   renderer->set_volume(v);
   renderer->set_transfer(build_transfer_table(s, v));
@@ -92,10 +95,9 @@ TEST(Fbcc, InFocusEveryRayIsRedByItsOwnOpacity) {
 }
 
 // FBCC recolours steps and nothing else: with every DoF method and coding, each ray gathers exactly the opacity
-// it gathers without it, and stops at the same step. (Full focus without FBCC goes to the SIMD packet caster, whose
-// rounding differs; the test above covers full focus.)
+// it gathers without it, and stops at the same step.
 TEST(Fbcc, ChangesNoOpacity) {
-  for (const char* dof : {"stochastic", "full-kernel", "prefiltered"})
+  for (const char* dof : {"off", "stochastic", "full-kernel", "prefiltered"})
     for (const char* mode : {"gradient-red-blue", "discrete-red-blue", "discrete-yellow-cyan"}) {
       SCOPED_TRACE(std::string(dof) + " " + mode);
       const std::string d = std::string("effects.dof=\"") + dof + "\"";
@@ -105,7 +107,8 @@ TEST(Fbcc, ChangesNoOpacity) {
       double colour_change = 0.0;
       for (size_t i = 0; i < plain.image.pixels.size(); ++i) {
         ASSERT_EQ(plain.image.pixels[i].w, coded.image.pixels[i].w) << "pixel " << i;
-        colour_change += std::abs(plain.image.pixels[i].x - coded.image.pixels[i].x);
+        const Vec4 &a = plain.image.pixels[i], &b = coded.image.pixels[i];
+        colour_change += std::abs(a.x - b.x) + std::abs(a.y - b.y) + std::abs(a.z - b.z);
       }
       EXPECT_GT(colour_change, 1.0);  // it did recolour
     }
