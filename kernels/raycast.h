@@ -105,6 +105,13 @@ FDVR_HD FDVR_INLINE Sample classify(const TransferTableView& tf, float v, float 
   float w = f - float(i);
   Sample s;
   s.blur = tf.blur[w < 0.5f ? i : i + 1];
+  // In the clear range (transfer_function.h) both entries have zero extinction: opacity exactly 0, no table read.
+  // Most samples of a sparse TF are there.
+  if (f < tf.clear_below || f >= tf.clear_above) {
+    s.c = {0.f, 0.f, 0.f};
+    s.a = 0.f;
+    return s;
+  }
   if (ds == tf.nominal_ds) {
     // The common full-length step: colour and opacity from the frame's own table, two loads in all, unless this
     // pair of entries is marked for the exponential (transfer_function.h, rgba_nominal).

@@ -44,6 +44,10 @@ struct TransferTableView {
   // jump to opaque): there entry i's opacity is stored as -1 - alpha, and such a pair takes the exponential.
   const Vec4* rgba_nominal = nullptr;
   float nominal_ds = -1.f;
+  // The clear range, in table positions f = (v - v0) * inv_dv clamped to [0, size - 1]: f < clear_below or
+  // f >= clear_above interpolates two entries that both have zero extinction, so the opacity there is exactly 0
+  // and classify needs no table read. The defaults clear nothing.
+  float clear_below = -1.f, clear_above = 3.0e38f;
 };
 
 // Largest per-step opacity error the interpolated table may make (see rgba_nominal): a thousandth of a display
@@ -63,7 +67,21 @@ struct TransferTable {
   std::vector<uint8_t> blur;
   std::vector<uint8_t> material;  // dominant material index + 1; 0 = none
   TransferTableView view() const {
-    return {rgb_sigma.data(), blur.data(), int(rgb_sigma.size()), v0, float(rgb_sigma.size() - 1) / (v1 - v0)};
+    TransferTableView v{rgb_sigma.data(), blur.data(), int(rgb_sigma.size()), v0, float(rgb_sigma.size() - 1) / (v1 - v0)};
+    set_clear_range(v);
+    return v;
+  }
+  // The entries around the first and the last with extinction bound the clear range (TransferTableView); a table
+  // with none clears everything.
+  void set_clear_range(TransferTableView& v) const {
+    int first = -1, last = -1;
+    for (int i = 0; i < int(rgb_sigma.size()); ++i)
+      if (rgb_sigma[size_t(i)].w > 0.f) {
+        if (first < 0) first = i;
+        last = i;
+      }
+    v.clear_below = first < 0 ? 3.0e38f : float(first - 1);
+    v.clear_above = first < 0 ? -1.f : float(last + 1);
   }
 };
 

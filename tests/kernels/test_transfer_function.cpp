@@ -92,5 +92,48 @@ TEST(TransferFunction, NominalStepTableMatchesTheExponential) {
   EXPECT_GT(marked_total, 0) << "the steep ramps and the jump must mark some pairs";
 }
 
+TEST(TransferFunction, TheClearRangeIsExactlyWhereTheOpacityIsZero) {
+  // classify skips the table read in the clear range (TransferTableView): there the full classification must give
+  // opacity exactly 0, and everywhere else classify must give what it gives with no clear range at all. Materials
+  // away from both ends, touching the top entry, touching the bottom one; coarse and fine tables; the frame's
+  // per-step table and the exponential; values on entries, just beside them and beyond the table.
+  std::vector<TransferFunction> tfs(4);
+  tfs[0].materials.push_back({"middle", {1, 0, 0}, {{3.f, 0.f}, {4.f, 0.6f}, {6.f, 0.f}}, 5});
+  tfs[1].materials.push_back({"top", {0, 1, 0}, {{8.f, 0.f}, {9.f, 0.9f}, {10.f, 0.9f}}, 2});
+  tfs[2].materials.push_back({"bottom", {0, 0, 1}, {{0.f, 0.5f}, {1.f, 0.5f}, {1.5f, 0.f}}, 3});
+  tfs[3].materials.push_back({"none", {1, 1, 1}, {{20.f, 0.f}, {30.f, 1.f}}, 1});  // nothing visible in [0, 10]
+  int cleared = 0;
+  for (const TransferFunction& tf : tfs)
+    for (int size : {2, 3, 16, 4096})
+      for (float ds : {0.7f, 0.3f}) {
+        TransferTable t = bake(tf, 0.f, 10.f, size);
+        std::vector<Vec4> rgba(t.rgb_sigma.size());
+        nominal_step_rgba(t, 0.7f, rgba.data());
+        TransferTableView fast = t.view();
+        fast.rgba_nominal = rgba.data();
+        fast.nominal_ds = 0.7f;  // ds = 0.7 reads the per-step table, 0.3 takes the exponential
+        TransferTableView reference = fast;
+        reference.clear_below = -1.f;
+        reference.clear_above = 3.0e38f;
+        std::vector<float> values;
+        for (float v = -1.f; v <= 11.f; v += 0.0137f) values.push_back(v);
+        for (int k = 0; k < size; ++k) {
+          const float v = t.v0 + float(k) / fast.inv_dv;
+          values.insert(values.end(), {v, std::nextafter(v, -1e9f), std::nextafter(v, 1e9f)});
+        }
+        for (float v : values) {
+          const Sample a = classify(fast, v, ds), b = classify(reference, v, ds);
+          const float f = clampf((v - fast.v0) * fast.inv_dv, 0.f, float(size - 1));
+          const bool clear = f < fast.clear_below || f >= fast.clear_above;
+          cleared += clear;
+          ASSERT_EQ(a.a, b.a) << "v " << v << " size " << size << " ds " << ds;
+          ASSERT_EQ(a.blur, b.blur) << v;
+          if (clear) ASSERT_EQ(b.a, 0.f) << "cleared but visible: v " << v << " size " << size;
+          else ASSERT_EQ(a.c.x, b.c.x) << v;
+        }
+      }
+  EXPECT_GT(cleared, 1000) << "the sparse tables must have clear ranges";
+}
+
 }  // namespace
 }  // namespace fdvr
