@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -17,13 +18,16 @@ struct Rendered {
   RenderParams params;
 };
 
-// Renders `scene_text` (TOML, scene format) with `overrides` on the given backend.
+// Renders `scene_text` (TOML, scene format) with `overrides` on the given backend; `adjust`, where given, changes
+// the built parameters first (what no scene key sets).
 inline Rendered render_scene(const std::string& scene_text, const std::vector<std::string>& overrides = {},
-                             Backend backend = Backend::Cpu, int frames = 1) {
+                             Backend backend = Backend::Cpu, int frames = 1,
+                             const std::function<void(RenderParams&)>& adjust = {}) {
   Scene s = parse_scene_text(apply_overrides(scene_text, overrides), "test-scene");
   Volume v = load_scene_volume(s);
   Rendered r;
   r.params = build_render_params(s, v);
+  if (adjust) adjust(r.params);
   TransferTable t = build_transfer_table(s, v);
   auto renderer = make_renderer(backend);
   renderer->set_volume(v);

@@ -65,18 +65,10 @@ TEST(Fbcc, OutputStaysInRangeForEveryModeAndLevel) {
 // its alpha is the opacity the ray gathered and its colour is premultiplied by it. Always on the reference caster,
 // which is the one that codes chroma (full focus without FBCC would otherwise go to the SIMD packet caster).
 test::Rendered render_over_nothing(const std::vector<std::string>& overrides) {
-  Scene s = parse_scene_text(apply_overrides(test::kSmallAngio, overrides), "test-scene");
-  Volume v = load_scene_volume(s);
-  test::Rendered r;
-  r.params = build_render_params(s, v);
-  r.params.background = {0.f, 0.f, 0.f, 0.f};
-  r.params.cpu_reference_path = true;
-  auto renderer = make_renderer(Backend::Cpu);
-  renderer->set_volume(v);
-  renderer->set_transfer(build_transfer_table(s, v));
-  renderer->render(r.params, false, &r.stats);
-  renderer->read_image(r.image);
-  return r;
+  return test::render_scene(test::kSmallAngio, overrides, Backend::Cpu, 1, [](RenderParams& p) {
+    p.background = {0.f, 0.f, 0.f, 0.f};
+    p.cpu_reference_path = true;
+  });
 }
 
 // In full focus every step is at blur level 1, so gradient red-blue codes every visible step as full red and blue
