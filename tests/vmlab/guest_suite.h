@@ -36,7 +36,7 @@ class GuestSuite : public ::testing::Test {
   }
   void SetUp() override {
     if (!skip_.empty()) GTEST_SKIP() << "vmlab unavailable: " << skip_;
-    ASSERT_EQ(run_->exit_code, 0) << "guest did not power off cleanly; console:\n" << run_->console;
+    ASSERT_EQ(run_->exit_code, 0) << describe_failed_run(*run_, Suite::guest().timeout_s);
   }
 
   static const RunResult& run() { return *run_; }

@@ -12,11 +12,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 extern char** environ;
 
@@ -118,6 +120,31 @@ std::string field(const std::string& line, const std::string& key) {
   while (in >> w)
     if (w.rfind(key + "=", 0) == 0) return w.substr(key.size() + 1);
   return "";
+}
+
+std::string describe_failed_run(const RunResult& r, double timeout_s) {
+  std::ostringstream m;
+  if (r.exit_code == -1000)
+    m << "the guest ran past the suite's " << timeout_s << " s and was killed";
+  else
+    m << "the guest did not power off cleanly (QEMU exit " << r.exit_code << ")";
+  m << "\nconsole:\n" << r.console << "\nfiles the guest wrote, oldest first:";
+  std::vector<std::pair<std::int64_t, std::string>> files;
+  if (DIR* d = opendir(r.out_dir.c_str())) {
+    while (dirent* e = readdir(d)) {
+      struct stat st;
+      if (e->d_name[0] != '.' && stat((r.out_dir + "/" + e->d_name).c_str(), &st) == 0)
+        files.emplace_back(std::int64_t(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec, e->d_name);
+    }
+    closedir(d);
+  }
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) m << " " << f.second;
+  const std::string log = read_text(r.out_dir + "/kiosk.log");
+  const std::size_t keep = 3000;
+  m << "\nkiosk.log" << (log.size() > keep ? " (its end)" : "") << ":\n"
+    << (log.size() > keep ? log.substr(log.size() - keep) : log);
+  return m.str();
 }
 
 std::string unavailable_reason() {

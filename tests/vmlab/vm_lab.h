@@ -28,6 +28,10 @@ struct RunResult {
 RunResult run_guest(const std::string& group, const std::string& guest_script, double timeout_s,
                     const std::vector<std::string>& env = {}, const std::string& screen = "640x400");
 
+// What a failed run leaves to go on: whether it ran out of time, the console, the files the guest script wrote
+// (in the order it wrote them, so the last one says how far it got) and the end of the kiosk's log.
+std::string describe_failed_run(const RunResult& r, double timeout_s);
+
 // Helpers for the checks.
 std::string read_text(const std::string& path);
 bool exists(const std::string& path);

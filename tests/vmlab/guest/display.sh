@@ -17,7 +17,7 @@ cat /dev/tty1 > "$OUT/tty1.keys" 2>/dev/null & r1=$!
 cat /dev/tty2 > "$OUT/tty2.keys" 2>/dev/null & r2=$!
 
 start=$(cut -d' ' -f1 /proc/uptime)
-"$KIOSK" --config "$(dirname "$0")/kiosk-kms.toml" --display kms --backend cpu \
+"$KIOSK" --config "$(dirname "$0")/kiosk-kms.toml" "${KIOSK_LAB_SCENE[@]}" --display kms --backend cpu \
   --screenshot "$OUT/kiosk-shot.png" --dump-state "$OUT/kiosk-state.json" < /dev/tty1 > "$OUT/kiosk.log" 2>&1 &
 kpid=$!
 if wait_dump "$kpid" "$OUT/kiosk-state.json" '"converged": true' 240; then

@@ -10,7 +10,7 @@ cat "$SRC"/config/bindings/{powermate,foot_pedal}.toml > /tmp/bindings.toml
 "$UINPUT" pedal 1 > "$OUT/pedal-control.out" 2> "$OUT/pedal-control.err" & p=$!
 sleep 1; kill -USR1 "$p"; wait "$p"
 
-"$KIOSK" --config /tmp/kiosk.toml --display kms --backend cpu --dump-state "$OUT/kiosk-state.json" \
+"$KIOSK" --config /tmp/kiosk.toml "${KIOSK_LAB_SCENE[@]}" --display kms --backend cpu --dump-state "$OUT/kiosk-state.json" \
   < /dev/tty1 > "$OUT/kiosk.log" 2>&1 &
 kpid=$!
 wait_kiosk_up "$kpid" || { log "kiosk did not start"; cat "$OUT/kiosk.log"; exit 1; }

@@ -7,6 +7,14 @@ OUT="$1"
 export PATH=/usr/sbin:/usr/bin:/sbin:/bin
 VT_STATE="$BUILD/tests/vmlab/vmlab-vt-state"
 KIOSK="$BUILD/app/kiosk/focusdvr"
+# The scene every lab kiosk shows: the first-run scene made cheap. The guest is emulated, and the suites check the
+# display and input paths, not the picture. With the first-run scene (192 voxels, 0.5 mm steps, a 60 mm aperture,
+# shading) a 320x200 frame took about 15 s in the guest: the render thread held the only vCPU so long that device
+# scans, control updates and state dumps waited on it, and the hid suite ran past its time on a slower machine.
+# Natively, on one core (focusdvr --config kiosk-kms.toml --display headless --size 320x200 --backend cpu) the
+# frame costs 69 ms with these settings instead of 443-471 ms.
+KIOSK_LAB_SCENE=(--set volume.phantom_size=96 --set quality.step_mm=1.5 --set effects.shading=false
+                 --set lens.aperture_mm=2)
 
 log() { echo "guest: $*"; }
 
@@ -42,11 +50,14 @@ wait_dump() {
 UHID_PLAY="$BUILD/input/focusdvr-uhid-play"
 FIXTURES="$SRC/tests/input/fixtures"
 
-# Waits until the kiosk (pid $1) has logged its display line: from then on it takes SIGUSR1.
+# Waits until the kiosk (pid $1) has logged its display line: from then on it takes SIGUSR1. Gives up when the
+# kiosk ends first or after ${2:-120} seconds.
 wait_kiosk_up() {
+  local i=0
   while ! grep -q 'display: ' "$OUT/kiosk.log" 2>/dev/null; do
     kill -0 "$1" 2>/dev/null || return 1
-    sleep 0.5
+    sleep 0.5; i=$((i + 1))
+    if [ $i -gt $((${2:-120} * 2)) ]; then log "the kiosk logged no display line in ${2:-120} s"; return 1; fi
   done
 }
 
