@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vm_lab.h"
@@ -29,6 +30,7 @@ class GuestSuite : public ::testing::Test {
     if (!skip_.empty()) return;
     const GuestSpec g = Suite::guest();
     run_ = new RunResult(run_guest(g.group, g.script, g.timeout_s, g.env, g.screen));
+    if (run_->exit_code != 0) failure_ = describe_failed_run(*run_, g.timeout_s);
   }
   static void TearDownTestSuite() {
     delete run_;
@@ -36,7 +38,10 @@ class GuestSuite : public ::testing::Test {
   }
   void SetUp() override {
     if (!skip_.empty()) GTEST_SKIP() << "vmlab unavailable: " << skip_;
-    ASSERT_EQ(run_->exit_code, 0) << describe_failed_run(*run_, Suite::guest().timeout_s);
+    // The whole story once, with the suite's first case; the others point to it.
+    if (run_->exit_code != 0)
+      FAIL() << std::exchange(failure_, "the guest's run failed (exit " + std::to_string(run_->exit_code) +
+                                            "): see the suite's first case");
   }
 
   static const RunResult& run() { return *run_; }
@@ -59,7 +64,7 @@ class GuestSuite : public ::testing::Test {
   }
 
  private:
-  static inline std::string skip_;
+  static inline std::string skip_, failure_;
   static inline RunResult* run_ = nullptr;
 };
 

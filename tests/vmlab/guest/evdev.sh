@@ -10,8 +10,8 @@ cat "$SRC"/config/bindings/{powermate,foot_pedal}.toml > /tmp/bindings.toml
 "$UINPUT" pedal 1 > "$OUT/pedal-control.out" 2> "$OUT/pedal-control.err" & p=$!
 sleep 1; kill -USR1 "$p"; wait "$p"
 
-"$KIOSK" --config /tmp/kiosk.toml "${KIOSK_LAB_SCENE[@]}" --display kms --backend cpu --dump-state "$OUT/kiosk-state.json" \
-  < /dev/tty1 > "$OUT/kiosk.log" 2>&1 &
+"$KIOSK" --config /tmp/kiosk.toml "${KIOSK_LAB_SCENE[@]}" --display kms --backend cpu \
+  --dump-state "$OUT/kiosk-state.json" < /dev/tty1 > "$OUT/kiosk.log" 2>&1 &
 kpid=$!
 wait_kiosk_up "$kpid" || { log "kiosk did not start"; cat "$OUT/kiosk.log"; exit 1; }
 snapshot_dump "$kpid" dump-0-start.json

@@ -7,8 +7,8 @@
 cat "$SRC"/config/bindings/{spacemouse,shuttle,surface_dial,knob_box_example}.toml > /tmp/bindings.toml
 { cat "$(dirname "$0")/kiosk-kms.toml"; printf '\n[scene]\nbindings = "/tmp/bindings.toml"\n'; } > /tmp/kiosk.toml
 
-"$KIOSK" --config /tmp/kiosk.toml "${KIOSK_LAB_SCENE[@]}" --display kms --backend cpu --dump-state "$OUT/kiosk-state.json" \
-  < /dev/tty1 > "$OUT/kiosk.log" 2>&1 &
+"$KIOSK" --config /tmp/kiosk.toml "${KIOSK_LAB_SCENE[@]}" --display kms --backend cpu \
+  --dump-state "$OUT/kiosk-state.json" < /dev/tty1 > "$OUT/kiosk.log" 2>&1 &
 kpid=$!
 wait_kiosk_up "$kpid" || { log "kiosk did not start"; cat "$OUT/kiosk.log"; exit 1; }
 snapshot_dump "$kpid" dump-0-start.json

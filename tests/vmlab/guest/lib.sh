@@ -34,10 +34,7 @@ ask_host() {
 # The kiosk takes SIGUSR1 once it logs its display (before that the signal would end it).
 wait_dump() {
   local pid="$1" dump="$2" pattern="$3" secs="$4" i=0
-  while ! grep -q 'display: ' "$OUT/kiosk.log" 2>/dev/null; do
-    kill -0 "$pid" 2>/dev/null || return 1
-    sleep 0.5
-  done
+  wait_kiosk_up "$pid" || return 1
   while [ $i -lt "$secs" ]; do
     kill -USR1 "$pid" 2>/dev/null || return 1
     sleep 1

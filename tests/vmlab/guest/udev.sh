@@ -35,8 +35,8 @@ node_perms() {  # the nodes of the virtual devices, as udev left them: name owne
 }
 start_kiosk() {  # as the service user; stdin is tty1, opened by root as systemd's TTYPath would be
   : > "$OUT/kiosk.log"
-  setpriv --reuid=focusdvr --regid=focusdvr --init-groups "$KIOSK" --config /tmp/kiosk.toml "${KIOSK_LAB_SCENE[@]}" --display kms \
-    --backend cpu --dump-state "$OUT/user/kiosk-state.json" < /dev/tty1 > "$OUT/kiosk.log" 2>&1 &
+  setpriv --reuid=focusdvr --regid=focusdvr --init-groups "$KIOSK" --config /tmp/kiosk.toml "${KIOSK_LAB_SCENE[@]}" \
+    --display kms --backend cpu --dump-state "$OUT/user/kiosk-state.json" < /dev/tty1 > "$OUT/kiosk.log" 2>&1 &
   kpid=$!
   wait_kiosk_up "$kpid"
   grep '^Uid:' "/proc/$kpid/status" > "$OUT/kiosk.uid"
