@@ -35,7 +35,12 @@ struct CudaSampler {
   }
   FDVR_HD float sample(Vec3 p) const {
 #ifdef __CUDA_ARCH__
-    return fmaf(range, tex3D<float>(tex, (p.x + 0.5f) * scale, (p.y + 0.5f) * scale, (p.z + 0.5f) * scale), v0);
+    // (p + 1/2) * scale as one fused multiply-add per axis: the same float when scale is 1 (a volume that fit), and
+    // three instructions fewer on every fetch, which the issue-bound ray-cast loops pay once or twice a step.
+    const float half_scale = 0.5f * scale;
+    const float texel =
+        tex3D<float>(tex, fmaf(p.x, scale, half_scale), fmaf(p.y, scale, half_scale), fmaf(p.z, scale, half_scale));
+    return fmaf(range, texel, v0);
 #else
     (void)p;
     return 0.f;  // never called on the host: the host uses CpuSampler

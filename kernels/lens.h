@@ -70,12 +70,22 @@ struct DepthBlur {
     b.n_max = lens.n_max;
     return b;
   }
+  // blur_level_from_coc(scale * excess / Lp, 1, n_max) with the special cases above, written as selects instead of
+  // early returns: every step of a DoF ray runs this, and the branches and their reconvergence cost the GPU more
+  // issue slots than the selects (the loop is issue-bound). Same level for every input, NaN and infinities included
+  // (tested against the branch-by-branch form).
   FDVR_HD FDVR_INLINE int level(float Lp) const {
     if (!on) return 1;
-    if (!(Lp > 0.f)) return n_max;  // at or behind the lens (and NaN): the limit Lp -> 0+
     const float excess = fabsf(k * Lp - focus) - band;
-    if (!(excess > 0.f)) return 1;
-    return blur_level_from_coc(scale * excess / Lp, 1.f, n_max);  // blur_scale is in `scale` already
+    const float c = scale * excess / Lp;  // blur_scale is in `scale` already
+    // Clamped before the conversion so no input converts out of int's range; equal to c wherever it is used.
+    const float cc = fminf(fmaxf(c, 0.f), float(n_max));
+    int n = 1 + int(cc + 0.5f);
+    n = n > n_max ? n_max : n;
+    if (!(c < float(n_max))) n = n_max;  // also NaN and +inf
+    if (!(excess > 0.f)) n = 1;          // within the in-focus band
+    if (!(Lp > 0.f)) n = n_max;          // at or behind the lens (and NaN): the limit Lp -> 0+
+    return n;
   }
 };
 

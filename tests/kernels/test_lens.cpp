@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "app/scene/scene.h"
 #include "app/scene/scene_build.h"
@@ -74,6 +76,55 @@ TEST(Lens, HugeAndTinyFocusDistancesStayFinite) {
   l.focus_mm = 1e-30f;  // focus at the lens: all real samples far out of focus
   EXPECT_EQ(dof_blur_level(l, 600.f), l.n_max);
   EXPECT_FALSE(std::isnan(coc_pixels(l, 600.f)));
+}
+
+// DepthBlur::level is written with selects for the GPU's sake. Here is the same rule branch by branch, as the
+// design states it; the two must give the same level for every input, the lens's and the depth's extremes included.
+int level_branch_by_branch(const DepthBlur& b, float Lp) {
+  if (!b.on) return 1;
+  if (!(Lp > 0.f)) return b.n_max;
+  const float excess = std::fabs(b.k * Lp - b.focus) - b.band;
+  if (!(excess > 0.f)) return 1;
+  return blur_level_from_coc(b.scale * excess / Lp, 1.f, b.n_max);
+}
+
+TEST(Lens, DepthBlurLevelWithSelectsIsTheBranchByBranchRule) {
+  const float inf = INFINITY, nan = NAN, tiny = std::numeric_limits<float>::denorm_min();
+  const std::vector<float> depths = {0.f, -0.f, -10.f, tiny, 1e-30f, 1e-6f, 0.5f, 1.f, 49.9f, 400.f, 499.99f, 500.f,
+                                     500.01f, 1234.f, 1e6f, 1e30f, 3e38f, inf, -inf, nan};
+  const std::vector<float> scales = {0.f, -1.f, 1e-30f, 0.02f, 3.f, 600.f, 1e30f, inf, nan};
+  const std::vector<float> ks = {1.f, 0.7f, 1.8f, 0.f, -0.5f};
+  uint32_t state = 99u;
+  auto uniform = [&](float lo, float hi) {
+    state = state * 1664525u + 1013904223u;
+    return lo + (hi - lo) * float(state >> 8) * (1.f / 16777216.f);
+  };
+  long checked = 0;
+  for (float scale : scales)
+    for (float k : ks)
+      for (float band : {0.f, 20.f, 800.f})
+        for (int n_max : {2, 7, 30, 64}) {
+          DepthBlur b;
+          b.on = true;
+          b.k = k;
+          b.focus = 500.f;
+          b.band = band;
+          b.scale = scale;
+          b.n_max = n_max;
+          for (float Lp : depths) {
+            ASSERT_EQ(b.level(Lp), level_branch_by_branch(b, Lp)) << "Lp " << Lp << " scale " << scale << " k " << k;
+            ++checked;
+          }
+          // Densely through the levels: every boundary between two levels is crossed many times.
+          for (int i = 0; i < 3000; ++i) {
+            const float Lp = uniform(1.f, 3000.f);
+            ASSERT_EQ(b.level(Lp), level_branch_by_branch(b, Lp)) << "Lp " << Lp << " scale " << scale << " k " << k;
+            ++checked;
+          }
+        }
+  DepthBlur off;  // no aperture: sharp everywhere, whatever the depth
+  for (float Lp : depths) EXPECT_EQ(off.level(Lp), 1) << Lp;
+  EXPECT_GT(checked, 500000);
 }
 
 TEST(Lens, DofAndTfbbRuleOfAlgorithm41) {
