@@ -4,7 +4,10 @@
 # skipping off: the thesis's comparison) with Nsight Compute: occupancy, warp stall reasons, issue slots and the
 # per-instruction stall samples of the SASS (with the source line each comes from). The SASS of both kernels comes
 # back too, so the loop can be read where there is no cuobjdump.
-# Usage: SRC=. bash scripts/device/gpu-profile.sh   (carry .deps and .device-data). Results: $OUT/profile.log and
+# With `fetch`: the fetch-only kernel (512^3 phantom, ct-angio-avm, 1080p) and the texture microbench's u16 march
+# at 512^3 instead, for where the renderer's fetches fall short of the ceiling.
+# Usage: SRC=. bash scripts/device/gpu-profile.sh [dof|fetch]   (carry .deps and .device-data). Results:
+# $OUT/profile.log and
 # $OUT/profile.tgz (ncu-*.txt details, ncu-*-source.csv, sass-*.txt, registers.txt).
 set -uo pipefail
 OUT=${OUT:-out-profile}
@@ -47,12 +50,12 @@ bench="$build/app/bench/focusdvr-bench"
 prof() {  # prof NAME KERNEL-REGEX SCENE SIZE METHOD
   local name=$1 k=$2 scene=$3 size=$4 method=$5
   step "ncu $name"
-  timeout 150 ncu --clock-control none --kernel-name-base mangled --kernel-name "regex:$k" --launch-skip 1 --launch-count 1 \
+  timeout 150 ncu --clock-control none --kernel-name-base mangled --kernel-name "regex:$k" --launch-skip "${SKIP:-1}" --launch-count 1 \
     --section SpeedOfLight --section Occupancy --section LaunchStats --section WarpStateStats --section SchedulerStats \
     --section InstructionStats --section SourceCounters --section MemoryWorkloadAnalysis \
     --import-source no -o "/tmp/$name" -f \
     "$bench" --data "$data" --backends cuda --scenes "$scene" --sizes "$size" --methods "$method" --warmup 2 --repeats 1 \
-    --texture-ceiling none --set quality.empty_space_skipping=false --quiet --out "/tmp/b-$name" >/dev/null 2>"/tmp/$name.err"
+    --texture-ceiling "${CEILING:-none}" --set quality.empty_space_skipping=false --quiet --out "/tmp/b-$name" >/dev/null 2>"/tmp/$name.err"
   echo "ncu exit $?"; tail -3 "/tmp/$name.err"
   ncu --import "/tmp/$name.ncu-rep" --page details > "$OUT/p/ncu-$name.txt" 2>&1
   ncu --import "/tmp/$name.ncu-rep" --page source --csv --print-source sass > "$OUT/p/ncu-$name-source.csv" 2>&1
@@ -71,9 +74,17 @@ if len(rows) >= 3:
         print("  %-80s %.2f" % (n, x))
 ' || true
 }
-prof ff-avm-1080 "$ff" ct-angio-avm 1920x1080 full-focus
-prof st-avm-1080 "$st" ct-angio-avm 1920x1080 stochastic
-prof ff-thesis-512 "$ff" phantom-thesis 512x512 full-focus
-prof st-thesis-512 "$st" phantom-thesis 512x512 stochastic
+if [ "${1:-dof}" = fetch ]; then
+  # The fetch-only path against the texture microbench: where the 512^3 phantom's fetches fall short of the ceiling
+  # (memory: L1 and L2 hit rates, DRAM traffic; tail: occupancy over the launch).
+  CEILING=512 prof fetch-large-1080 fetch_only_kernel phantom-large 1920x1080 full-focus
+  prof fetch-avm-1080 fetch_only_kernel ct-angio-avm 1920x1080 full-focus
+  CEILING=512 SKIP=4 prof march-512 march_kernel phantom-thesis 512x512 full-focus
+else
+  prof ff-avm-1080 "$ff" ct-angio-avm 1920x1080 full-focus
+  prof st-avm-1080 "$st" ct-angio-avm 1920x1080 stochastic
+  prof ff-thesis-512 "$ff" phantom-thesis 512x512 full-focus
+  prof st-thesis-512 "$st" phantom-thesis 512x512 stochastic
+fi
 tar -C "$OUT/p" -czf "$OUT/profile.tgz" . && rm -rf "$OUT/p"
 echo "done in $(($(date +%s) - t0)) s"
