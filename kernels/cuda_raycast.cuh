@@ -79,16 +79,24 @@ FDVR_DECLARE_RAYCAST_LAUNCH(4, 1) FDVR_DECLARE_RAYCAST_LAUNCH(5, 0) FDVR_DECLARE
 FDVR_DECLARE_RAYCAST_LAUNCH(6, 0) FDVR_DECLARE_RAYCAST_LAUNCH(6, 1)
 #undef FDVR_DECLARE_RAYCAST_LAUNCH
 
-constexpr int kBlockX = 16, kBlockY = 8;
+// Threads per ray-cast block; a block is warp_tile(W, H).w pixels wide (permutation.h), so every warp is one tile.
+constexpr int kBlockThreads = 128;
+inline dim3 raycast_block(int width, int height) {
+  const WarpTile t = warp_tile(width, height);
+  return dim3(unsigned(t.w), unsigned(kBlockThreads / t.w));
+}
+inline dim3 raycast_grid(dim3 block, int width, int height) {
+  return dim3((unsigned(width) + block.x - 1) / block.x, (unsigned(height) + block.y - 1) / block.y);
+}
 
 // Resident blocks per SM the compiler must fit the ray-cast kernels' registers to (CMake's
 // FOCUSDVR_CUDA_MIN_BLOCKS; unset: as many registers as the code wants). A frame is latency-bound, so more resident
 // warps hide more of each fetch, until spilled registers cost more than that wins: scripts/device/gpu-regcap.sh
 // measures it. (nvcc ignores -maxrregcount for kernels with launch bounds, so this is the way to cap them.)
 #ifdef FDVR_RAYCAST_MIN_BLOCKS
-#define FDVR_RAYCAST_BOUNDS __launch_bounds__(kBlockX * kBlockY, FDVR_RAYCAST_MIN_BLOCKS)
+#define FDVR_RAYCAST_BOUNDS __launch_bounds__(kBlockThreads, FDVR_RAYCAST_MIN_BLOCKS)
 #else
-#define FDVR_RAYCAST_BOUNDS __launch_bounds__(kBlockX * kBlockY)
+#define FDVR_RAYCAST_BOUNDS __launch_bounds__(kBlockThreads)
 #endif
 
 // Sampling methods that read the permutation tables (the prefiltered estimator reads none).

@@ -84,8 +84,20 @@ struct KernelWindow {
   FDVR_HD void close() { n = 1; t = 0; nn = 1; inv_n = 1.f; }
 };
 
+// The pixel tile that one warp of the CUDA backend covers: its blocks are w x (128 / w) threads, x fastest, so each
+// warp is a w x h tile. 16 x 2 under a megapixel, 8 x 4 from there on: the squarer tile's rays share more texels a
+// step where an image has many rays. On one H100 (results/gpu-h100-2026-12-22-warp-tile) 8 x 4 took 0.91-1.02x the
+// time of 16 x 2 at 1920x1080 (0.91-0.93x on 16 SMs, the embedded proxy) but 0.93-1.20x at 512x512; where between the
+// two sizes they cross is not measured, and the megapixel line is a choice between them.
+struct WarpTile {
+  int w, h;
+};
+FDVR_HD FDVR_INLINE WarpTile warp_tile(int width, int height) {
+  return int64_t(width) * int64_t(height) >= (int64_t(1) << 20) ? WarpTile{8, 4} : WarpTile{16, 2};
+}
+
 // The warp-coherent variant of the windows (a bench method of its own, "stochastic-coherent"): every ray of one pixel
-// tile (16 x 2 pixels, one warp of the CUDA backend's 16 x 8 blocks) draws the same kernel element at the same depth
+// tile (warp_tile: one warp of the CUDA backend) draws the same kernel element at the same depth
 // shell, so a warp's kernel fetches stay as coherent as full-focus fetches. Windows are aligned to the global step
 // index g (the depth shell; segment centres are index * step for every ray): window k holds g in [k n^2, (k+1) n^2)
 // and takes its prime and offset from a hash of (tile seed, k, n) instead of the ray's generator. Along each ray
@@ -135,10 +147,11 @@ struct CoherentWindow {
   }
 };
 
-// The seed all rays of pixel (px, py)'s 16 x 2 tile share, new for every frame.
-FDVR_HD FDVR_INLINE uint32_t coherent_tile_seed(int px, int py, int width, uint32_t frame, uint32_t seed) {
-  const uint32_t tiles_x = uint32_t(width + 15) / 16u;
-  const uint32_t tile = uint32_t(py / 2) * tiles_x + uint32_t(px / 16);
+// The seed all rays of pixel (px, py)'s warp tile (warp_tile of the width x height image) share, new for every frame.
+FDVR_HD FDVR_INLINE uint32_t coherent_tile_seed(int px, int py, int width, int height, uint32_t frame, uint32_t seed) {
+  const WarpTile t = warp_tile(width, height);
+  const uint32_t tiles_x = uint32_t(width + t.w - 1) / uint32_t(t.w);
+  const uint32_t tile = uint32_t(py / t.h) * tiles_x + uint32_t(px / t.w);
   return hash_u32(tile * 0x27d4eb2fu ^ hash_u32(frame * 0xc2b2ae35u ^ hash_u32(seed ^ 0x165667b1u)));
 }
 

@@ -256,7 +256,7 @@ FDVR_HD Vec4 cast_ray(const RenderParams& p, const Sampler& vol, const TransferT
     CoherentWindow coherent;
     uint32_t tile_seed = 0;
     if constexpr (K == KernelSampling::StochasticCoherent)
-      tile_seed = coherent_tile_seed(px, py, p.camera.width, p.frame, p.seed);
+      tile_seed = coherent_tile_seed(px, py, p.camera.width, p.camera.height, p.frame, p.seed);
     Vec3 kr{}, ku{};  // index-space image-plane axes scaled by the pixel pitch
     float axis_reach = 0.f;  // see dof_reach_bricks
     constexpr bool kPrefiltered = K == KernelSampling::Prefiltered;

@@ -239,8 +239,8 @@ class CudaRenderer final : public Renderer {
     a.frame = frame_.ptr;
     a.sum = sum_.ptr;
     a.accumulate = accumulate ? 1 : 0;
-    a.block = dim3(kBlockX, kBlockY);
-    a.grid = dim3((W + kBlockX - 1) / kBlockX, (H + kBlockY - 1) / kBlockY);
+    a.block = raycast_block(W, H);
+    a.grid = raycast_grid(a.block, W, H);
     a.stream = stream_;
     if (stats) {
       // The counting twin of this frame's variant, untimed and writing no image: the steps and fetches this very
@@ -275,7 +275,7 @@ class CudaRenderer final : public Renderer {
     const size_t n = size_t(W) * size_t(H);
     fetch_sink_.resize(n);
     fetch_steps_.resize(n);
-    dim3 block(kBlockX, kBlockY), grid((W + kBlockX - 1) / kBlockX, (H + kBlockY - 1) / kBlockY);
+    const dim3 block = raycast_block(W, H), grid = raycast_grid(block, W, H);  // the renderer's own rays and warps
     check(cudaEventRecord(start_, stream_), "cudaEventRecord");
     fetch_only_kernel<<<grid, block, 0, stream_>>>(p, sampler_, fetch_sink_.ptr, fetch_steps_.ptr);
     check(cudaGetLastError(), "fetch-only kernel launch");

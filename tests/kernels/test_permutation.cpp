@@ -148,10 +148,25 @@ TEST(CoherentWindow, RaysOfOneTileDrawTheSameElementAtTheSameDepth) {
   }
   EXPECT_EQ(differ, 0);
   EXPECT_GT(other_tile_differs, 300) << "another tile must draw its own permutations";
-  EXPECT_EQ(coherent_tile_seed(0, 0, 64, 3, 1), coherent_tile_seed(15, 1, 64, 3, 1));
-  EXPECT_NE(coherent_tile_seed(0, 0, 64, 3, 1), coherent_tile_seed(16, 0, 64, 3, 1));
-  EXPECT_NE(coherent_tile_seed(0, 0, 64, 3, 1), coherent_tile_seed(0, 2, 64, 3, 1));
-  EXPECT_NE(coherent_tile_seed(0, 0, 64, 3, 1), coherent_tile_seed(0, 0, 64, 4, 1)) << "new draws every frame";
+  // Under a megapixel a tile is 16 x 2 pixels.
+  EXPECT_EQ(coherent_tile_seed(0, 0, 64, 48, 3, 1), coherent_tile_seed(15, 1, 64, 48, 3, 1));
+  EXPECT_NE(coherent_tile_seed(0, 0, 64, 48, 3, 1), coherent_tile_seed(16, 0, 64, 48, 3, 1));
+  EXPECT_NE(coherent_tile_seed(0, 0, 64, 48, 3, 1), coherent_tile_seed(0, 2, 64, 48, 3, 1));
+  EXPECT_NE(coherent_tile_seed(0, 0, 64, 48, 3, 1), coherent_tile_seed(0, 0, 64, 48, 4, 1)) << "new draws every frame";
+  // From a megapixel on, 8 x 4.
+  EXPECT_EQ(coherent_tile_seed(8, 4, 1920, 1080, 3, 1), coherent_tile_seed(15, 7, 1920, 1080, 3, 1));
+  EXPECT_NE(coherent_tile_seed(8, 4, 1920, 1080, 3, 1), coherent_tile_seed(16, 4, 1920, 1080, 3, 1));
+  EXPECT_NE(coherent_tile_seed(8, 4, 1920, 1080, 3, 1), coherent_tile_seed(8, 8, 1920, 1080, 3, 1));
+}
+
+// A tile is one warp: 32 pixels, as wide as a CUDA block, and the blocks' threads divide into whole tiles.
+TEST(CoherentWindow, WarpTileIsOneWarpOfTheBlock) {
+  for (auto [w, h] : {std::pair{512, 512}, {1023, 1024}, {1024, 1024}, {1920, 1080}, {3840, 2160}, {1, 1}}) {
+    const WarpTile t = warp_tile(w, h);
+    EXPECT_EQ(t.w * t.h, 32) << w << "x" << h;
+    EXPECT_EQ(128 % t.w, 0) << w << "x" << h;
+    EXPECT_EQ(t.w, int64_t(w) * h >= (1 << 20) ? 8 : 16) << w << "x" << h;
+  }
 }
 
 }  // namespace
