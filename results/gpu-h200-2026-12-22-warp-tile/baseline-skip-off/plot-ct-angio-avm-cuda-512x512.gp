@@ -1,0 +1,13 @@
+set terminal pngcairo size 900,600 noenhanced
+set output 'plot-ct-angio-avm-cuda-512x512.png'
+set title 'error against time: ct-angio-avm-cuda-512x512 (512x512 rays)'
+set logscale xy
+set xlabel 'time per image (ms)'
+set ylabel 'RMSE against full kernel'
+set grid
+set key outside right
+set xrange [0.247403:29.2423]
+set arrow from 19.4949, graph 0 to 19.4949, graph 1 nohead dashtype 2
+set label 'full kernel (reference)' at 19.4949, graph 0.95 right offset -0.5,0
+plot 'plot-ct-angio-avm-cuda-512x512.dat' index 0 using 1:2 with linespoints pt 4 title 'full-focus', \
+     'plot-ct-angio-avm-cuda-512x512.dat' index 1 using 1:2 with linespoints pt 5 title 'stochastic'

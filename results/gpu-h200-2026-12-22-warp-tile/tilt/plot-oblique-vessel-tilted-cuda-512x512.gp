@@ -1,0 +1,14 @@
+set terminal pngcairo size 900,600 noenhanced
+set output 'plot-oblique-vessel-tilted-cuda-512x512.png'
+set title 'error against time: oblique-vessel-tilted-cuda-512x512 (512x512 rays)'
+set logscale xy
+set xlabel 'time per image (ms)'
+set ylabel 'RMSE against full kernel'
+set grid
+set key outside right
+set xrange [0.0735573:11.653]
+set arrow from 1.96256, graph 0 to 1.96256, graph 1 nohead dashtype 2
+set label 'full kernel (reference)' at 1.96256, graph 0.95 right offset -0.5,0
+plot 'plot-oblique-vessel-tilted-cuda-512x512.dat' index 0 using 1:2 with linespoints pt 4 title 'full-focus', \
+     'plot-oblique-vessel-tilted-cuda-512x512.dat' index 1 using 1:2 with linespoints pt 5 title 'progressive-stochastic', \
+     'plot-oblique-vessel-tilted-cuda-512x512.dat' index 2 using 1:2 with linespoints pt 6 title 'stochastic'
