@@ -85,15 +85,20 @@ struct KernelWindow {
 };
 
 // The pixel tile that one warp of the CUDA backend covers: its blocks are w x (128 / w) threads, x fastest, so each
-// warp is a w x h tile. 16 x 2 under a megapixel, 8 x 4 from there on: the squarer tile's rays share more texels a
-// step where an image has many rays. On one H100 (results/gpu-h100-2026-12-22-warp-tile) 8 x 4 took 0.91-1.02x the
-// time of 16 x 2 at 1920x1080 (0.91-0.93x on 16 SMs, the embedded proxy) but 0.93-1.20x at 512x512; where between the
-// two sizes they cross is not measured, and the megapixel line is a choice between them.
+// warp is a w x h tile. 16 x 2 under half a megapixel, 8 x 4 from there on: the squarer tile's rays share more
+// texels a step where an image has many rays. On one H100 (results/gpu-h100-2026-12-22-warp-tile and
+// results/gpu-h100-2026-12-22-warp-tile-sizes), 8 x 4 against 16 x 2:
+// - 512x512: 0.93-1.20x the time (fetch-only 1.16-1.20x, full focus up to 1.13x);
+// - 768x768 and 1280x720: DoF and the full pipeline 0.91-0.99x, full focus 1.00-1.08x;
+// - 1024x1024 to 3840x2160: 0.91-1.02x;
+// - on 16 SMs (the embedded proxy) 0.89-0.95x at every size from 768x768 on, 512x512 not measured.
+// So the line lies between 512x512 (262,144 pixels) and 960x540 (518,400, the kiosk's half-scale 1080p frame).
+constexpr int64_t kSquareWarpTilePixels = 500000;
 struct WarpTile {
   int w, h;
 };
 FDVR_HD FDVR_INLINE WarpTile warp_tile(int width, int height) {
-  return int64_t(width) * int64_t(height) >= (int64_t(1) << 20) ? WarpTile{8, 4} : WarpTile{16, 2};
+  return int64_t(width) * int64_t(height) >= kSquareWarpTilePixels ? WarpTile{8, 4} : WarpTile{16, 2};
 }
 
 // The warp-coherent variant of the windows (a bench method of its own, "stochastic-coherent"): every ray of one pixel

@@ -148,12 +148,12 @@ TEST(CoherentWindow, RaysOfOneTileDrawTheSameElementAtTheSameDepth) {
   }
   EXPECT_EQ(differ, 0);
   EXPECT_GT(other_tile_differs, 300) << "another tile must draw its own permutations";
-  // Under a megapixel a tile is 16 x 2 pixels.
+  // Under half a megapixel a tile is 16 x 2 pixels.
   EXPECT_EQ(coherent_tile_seed(0, 0, 64, 48, 3, 1), coherent_tile_seed(15, 1, 64, 48, 3, 1));
   EXPECT_NE(coherent_tile_seed(0, 0, 64, 48, 3, 1), coherent_tile_seed(16, 0, 64, 48, 3, 1));
   EXPECT_NE(coherent_tile_seed(0, 0, 64, 48, 3, 1), coherent_tile_seed(0, 2, 64, 48, 3, 1));
   EXPECT_NE(coherent_tile_seed(0, 0, 64, 48, 3, 1), coherent_tile_seed(0, 0, 64, 48, 4, 1)) << "new draws every frame";
-  // From a megapixel on, 8 x 4.
+  // From half a megapixel on, 8 x 4.
   EXPECT_EQ(coherent_tile_seed(8, 4, 1920, 1080, 3, 1), coherent_tile_seed(15, 7, 1920, 1080, 3, 1));
   EXPECT_NE(coherent_tile_seed(8, 4, 1920, 1080, 3, 1), coherent_tile_seed(16, 4, 1920, 1080, 3, 1));
   EXPECT_NE(coherent_tile_seed(8, 4, 1920, 1080, 3, 1), coherent_tile_seed(8, 8, 1920, 1080, 3, 1));
@@ -161,12 +161,14 @@ TEST(CoherentWindow, RaysOfOneTileDrawTheSameElementAtTheSameDepth) {
 
 // A tile is one warp: 32 pixels, as wide as a CUDA block, and the blocks' threads divide into whole tiles.
 TEST(CoherentWindow, WarpTileIsOneWarpOfTheBlock) {
-  for (auto [w, h] : {std::pair{512, 512}, {1023, 1024}, {1024, 1024}, {1920, 1080}, {3840, 2160}, {1, 1}}) {
+  for (auto [w, h] : {std::pair{512, 512}, {1000, 499}, {1000, 500}, {960, 540}, {1920, 1080}, {3840, 2160}, {1, 1}}) {
     const WarpTile t = warp_tile(w, h);
     EXPECT_EQ(t.w * t.h, 32) << w << "x" << h;
     EXPECT_EQ(128 % t.w, 0) << w << "x" << h;
-    EXPECT_EQ(t.w, int64_t(w) * h >= (1 << 20) ? 8 : 16) << w << "x" << h;
+    EXPECT_EQ(t.w, int64_t(w) * h >= 500000 ? 8 : 16) << w << "x" << h;
   }
+  EXPECT_EQ(warp_tile(512, 512).w, 16) << "the thesis's 512^2 keeps 16 x 2 (measured faster there)";
+  EXPECT_EQ(warp_tile(960, 540).w, 8) << "the kiosk's half-scale 1080p frame takes 8 x 4";
 }
 
 }  // namespace
