@@ -9,12 +9,9 @@
 #   TREES=".shape-16x8 .shape-8x16" BENCH_ARGS="--backends cuda --scenes ct-angio-avm --sizes 1280x720" \
 #     bash scripts/device/gpu-ab.sh
 set -uo pipefail
-OUT=${OUT:-out-ab}
+. "$(dirname "$0")/common.sh"
+device_begin ab
 mkdir -p "$OUT/r"
-exec > >(tee "$OUT/ab.log") 2>&1
-root=$(pwd)
-data=$root/.device-data
-t0=$(date +%s)
 nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv,noheader
 read -r -a trees <<< "${TREES:?TREES: the source folders to compare}"
 read -r -a args <<< "${BENCH_ARGS:?BENCH_ARGS: the bench cells}"

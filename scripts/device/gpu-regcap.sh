@@ -7,12 +7,8 @@
 # Carry .deps and .device-data (and BASE_SRC's folder). Results: $OUT/regcap.log and $OUT/regcap.tgz.
 # CAPS (default "default 8 10"), ROUNDS (default 2), SIZES (default 1920x1080,512x512).
 set -uo pipefail
-OUT=${OUT:-out-regcap}
-mkdir -p "$OUT"
-exec > >(tee "$OUT/regcap.log") 2>&1
-root=$(pwd)
-data=$root/.device-data
-t0=$(date +%s)
+. "$(dirname "$0")/common.sh"
+device_begin regcap
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
 caps=${CAPS:-"default 8 10"}
 sizes=${SIZES:-1920x1080,512x512}
