@@ -90,8 +90,9 @@ inline dim3 raycast_grid(dim3 block, int width, int height) {
 }
 
 // Resident blocks per SM the compiler must fit the ray-cast kernels' registers to (CMake's
-// FOCUSDVR_CUDA_MIN_BLOCKS; unset: as many registers as the code wants). A frame is latency-bound, so more resident
-// warps hide more of each fetch, until spilled registers cost more than that wins: scripts/device/gpu-regcap.sh
+// FOCUSDVR_CUDA_MIN_BLOCKS; unset: as many registers as the code wants). Where a frame waits on fetch latency (a
+// 512x512 frame is about one wave), more resident warps hide more of each fetch, until spilled registers cost more
+// than that wins; a 1080p frame is issue-bound (results/gpu-h100-2026-12-22-profile). scripts/device/gpu-regcap.sh
 // measures it. (nvcc ignores -maxrregcount for kernels with launch bounds, so this is the way to cap them.)
 #ifdef FDVR_RAYCAST_MIN_BLOCKS
 #define FDVR_RAYCAST_BOUNDS __launch_bounds__(kBlockThreads, FDVR_RAYCAST_MIN_BLOCKS)

@@ -15,9 +15,10 @@ mkdir -p "$OUT/r"
 nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv,noheader
 read -r -a trees <<< "${TREES:?TREES: the source folders to compare}"
 read -r -a args <<< "${BENCH_ARGS:?BENCH_ARGS: the bench cells}"
+build_of() { echo "build-ab-$(basename "$(cd "$1" && pwd)")"; }  # one build folder per tree
 pids=()
 for t in "${trees[@]}"; do
-  b="build-ab-$(basename "$(cd "$t" && pwd)")"
+  b=$(build_of "$t")
   (cmake -S "$t" -B "$b" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFOCUSDVR_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
      -DFOCUSDVR_DICOM=OFF -DFOCUSDVR_KIOSK=OFF -DFOCUSDVR_INPUT=OFF -DFOCUSDVR_STUDY=OFF -DFOCUSDVR_TESTS=OFF \
      -DFOCUSDVR_HEADERS_DIR="$root/.deps/include" -DCMAKE_PREFIX_PATH="$root/.deps" >"/tmp/$b-configure.log" 2>&1 &&
@@ -29,9 +30,9 @@ wait "${pids[@]}"
 echo "built in $(($(date +%s) - t0)) s"
 for round in $(seq 1 "${ROUNDS:-2}"); do
   for t in "${trees[@]}"; do
-    name=$(basename "$(cd "$t" && pwd)")
+    b=$(build_of "$t")
     echo "== round $round, $t"
-    timeout 240 "build-ab-$name/app/bench/focusdvr-bench" --data "$data" --out "$OUT/r/$round-$name" "${args[@]}" 2>&1 \
+    timeout 240 "$b/app/bench/focusdvr-bench" --data "$data" --out "$OUT/r/$round-${b#build-ab-}" "${args[@]}" 2>&1 \
       | grep -E " ms$"
   done
 done

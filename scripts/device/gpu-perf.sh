@@ -25,15 +25,11 @@
 # Everything lands in $OUT (8 files at most): perf.log, build.log, registers.txt and reports.tgz, which is
 # re-packed after every step (the plots and report.md/json of each).
 set -uo pipefail
-OUT=${OUT:-out-perf}
-mkdir -p "$OUT"
-exec > >(tee "$OUT/perf.log") 2>&1
-root=$(pwd)
+. "$(dirname "$0")/common.sh"
+device_begin perf
 src=${SRC:-.}
-data=${DATA:-$root/.device-data}
 build=${BUILD:-build-gpu}
 mode=${1:-lease}
-t0=$(date +%s)
 deadline=$((t0 + ${DEADLINE_S:-560}))
 [ "$mode" = full ] && deadline=$((t0 + 100000))
 reps=3

@@ -6,18 +6,14 @@
 # back too, so the loop can be read where there is no cuobjdump.
 # With `fetch`: the fetch-only kernel (512^3 phantom, ct-angio-avm, 1080p) and the texture microbench's u16 march
 # at 512^3 instead, for where the renderer's fetches fall short of the ceiling.
-# Usage: SRC=. bash scripts/device/gpu-profile.sh [dof|fetch]   (carry .deps and .device-data). Results:
-# $OUT/profile.log and
-# $OUT/profile.tgz (ncu-*.txt details, ncu-*-source.csv, sass-*.txt, registers.txt).
+# Usage: SRC=. bash scripts/device/gpu-profile.sh [dof|fetch]   (carry .deps and .device-data).
+# Results: $OUT/profile.log and $OUT/profile.tgz (ncu-*.txt details, ncu-*-source.csv, sass-*.txt, registers.txt).
 set -uo pipefail
-OUT=${OUT:-out-profile}
+. "$(dirname "$0")/common.sh"
+device_begin profile
 mkdir -p "$OUT/p"
-exec > >(tee "$OUT/profile.log") 2>&1
-root=$(pwd)
 src=${SRC:-.}
-data=${DATA:-$root/.device-data}
 build=${BUILD:-build-profile}
-t0=$(date +%s)
 step() { echo; echo "== [$(($(date +%s) - t0)) s] $*"; }
 
 step machine
@@ -77,8 +73,9 @@ if len(rows) >= 3:
 if [ "${1:-dof}" = fetch ]; then
   # The fetch-only path against the texture microbench: where the 512^3 phantom's fetches fall short of the ceiling
   # (memory: L1 and L2 hit rates, DRAM traffic; tail: occupancy over the launch).
-  CEILING=512 prof fetch-large-1080 fetch_only_kernel phantom-large 1920x1080 full-focus
+  prof fetch-large-1080 fetch_only_kernel phantom-large 1920x1080 full-focus
   prof fetch-avm-1080 fetch_only_kernel ct-angio-avm 1920x1080 full-focus
+  # The microbench runs u8, u16 and f32, two warm-ups and one timed launch each: the fifth launch is u16's timed one.
   CEILING=512 SKIP=4 prof march-512 march_kernel phantom-thesis 512x512 full-focus
 else
   prof ff-avm-1080 "$ff" ct-angio-avm 1920x1080 full-focus
